@@ -1,0 +1,179 @@
+/* ----------------------------------------------------------------------
+   failcast BONDGRAN package for LIGGGHTS-PUBLIC 3.8.0
+   Copyright (C) the failcast authors. GNU General Public License v2 or later.
+------------------------------------------------------------------------- */
+
+#include <stdlib.h>
+#include <string.h>
+#include "atom_vec_bond_gran.h"
+#include "bond_gran_exclusion.h"
+#include "atom.h"
+#include "error.h"
+#include "memory.h"
+
+using namespace LAMMPS_NS;
+using namespace BondGran;
+
+AtomVecBondGran::AtomVecBondGran(LAMMPS *lmp) : AtomVecBond(lmp)
+{
+  // mass comes from the granular sub-style (per-particle density)
+  mass_type = 0;
+  declared_bonds_per_atom = 0;
+  allocated_rows = 0;
+  allocated_slots = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void AtomVecBondGran::settings(int narg, char **arg)
+{
+  if (narg != 4 || strcmp(arg[0],"n_bondtypes") != 0 || strcmp(arg[2],"bonds_per_atom") != 0)
+    error->all(FLERR,"Illegal atom_style bond/gran command: "
+               "expected 'n_bondtypes N bonds_per_atom M'");
+  int nbondtypes = atoi(arg[1]);
+  declared_bonds_per_atom = atoi(arg[3]);
+  if (nbondtypes <= 0 || declared_bonds_per_atom <= 0)
+    error->all(FLERR,"Illegal atom_style bond/gran command: N and M must be positive");
+  atom->nbondtypes = nbondtypes;
+  atom->bond_per_atom = declared_bonds_per_atom;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void AtomVecBondGran::init()
+{
+  AtomVecBond::init();
+  if (atom->bond_per_atom > declared_bonds_per_atom) {
+    char msg[256];
+    sprintf(msg,"Data file needs %d bonds per atom, atom_style bond/gran declares "
+            "bonds_per_atom %d", atom->bond_per_atom, declared_bonds_per_atom);
+    error->all(FLERR,msg);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   grow the topology arrays, then the history; new rows start cleared so a
+   bond added by read_data is recognised as not yet evaluated
+------------------------------------------------------------------------- */
+
+void AtomVecBondGran::grow(int n)
+{
+  AtomVecBond::grow(n);
+  const int slots = atom->bond_per_atom > 0 ? atom->bond_per_atom : 1;
+  if (slots != allocated_slots && atom->bond_hist) {
+    // the slot count changed (read_data sized it): start afresh, nothing is defined yet
+    memory->destroy(atom->bond_hist);
+    atom->bond_hist = NULL;
+    allocated_rows = 0;
+  }
+  memory->grow(atom->bond_hist,nmax,slots,NHISTORY,"atom:bond_hist");
+  allocated_slots = slots;
+  for (int i = allocated_rows; i < nmax; i++) clear_history(i);
+  allocated_rows = nmax;
+}
+
+void AtomVecBondGran::grow_reset()
+{
+  AtomVecBond::grow_reset();
+}
+
+void AtomVecBondGran::clear_history(int i)
+{
+  memset(atom->bond_hist[i][0],0,sizeof(double)*allocated_slots*NHISTORY);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void AtomVecBondGran::copy(int i, int j, int delflag)
+{
+  AtomVecBond::copy(i,j,delflag);
+  const int nbond = atom->num_bond[j];
+  memcpy(atom->bond_hist[j][0],atom->bond_hist[i][0],sizeof(double)*nbond*NHISTORY);
+}
+
+/* ----------------------------------------------------------------------
+   history goes after the bond-style record (and any fix data it carries)
+------------------------------------------------------------------------- */
+
+int AtomVecBondGran::pack_history(int i, double *buf)
+{
+  const int n = atom->num_bond[i]*NHISTORY;
+  memcpy(buf,atom->bond_hist[i][0],sizeof(double)*n);
+  return n;
+}
+
+int AtomVecBondGran::unpack_history(int i, const double *buf)
+{
+  clear_history(i);
+  const int n = atom->num_bond[i]*NHISTORY;
+  memcpy(atom->bond_hist[i][0],buf,sizeof(double)*n);
+  return n;
+}
+
+int AtomVecBondGran::pack_exchange(int i, double *buf)
+{
+  int m = AtomVecBond::pack_exchange(i,buf);
+  m += pack_history(i,&buf[m]);
+  buf[0] = m;
+  return m;
+}
+
+int AtomVecBondGran::unpack_exchange(double *buf)
+{
+  int m = AtomVecBond::unpack_exchange(buf);
+  m += unpack_history(atom->nlocal-1,&buf[m]);
+  return m;
+}
+
+int AtomVecBondGran::size_restart()
+{
+  int n = AtomVecBond::size_restart();
+  for (int i = 0; i < atom->nlocal; i++) n += atom->num_bond[i]*NHISTORY;
+  return n;
+}
+
+int AtomVecBondGran::pack_restart(int i, double *buf)
+{
+  int m = AtomVecBond::pack_restart(i,buf);
+  m += pack_history(i,&buf[m]);
+  buf[0] = m;
+  return m;
+}
+
+int AtomVecBondGran::unpack_restart(double *buf)
+{
+  if (atom->nextra_store)
+    error->all(FLERR,"atom_style bond/gran must be used inside atom_style hybrid");
+  int m = AtomVecBond::unpack_restart(buf);
+  m += unpack_history(atom->nlocal-1,&buf[m]);
+  return m;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void AtomVecBondGran::create_atom(int itype, double *coord)
+{
+  AtomVecBond::create_atom(itype,coord);
+  clear_history(atom->nlocal-1);
+}
+
+void AtomVecBondGran::data_atom(double *coord, tagint imagetmp, char **values)
+{
+  AtomVecBond::data_atom(coord,imagetmp,values);
+  clear_history(atom->nlocal-1);
+}
+
+int AtomVecBondGran::data_atom_hybrid(int nlocal, char **values)
+{
+  clear_history(nlocal);
+  return AtomVecBond::data_atom_hybrid(nlocal,values);
+}
+
+/* ---------------------------------------------------------------------- */
+
+bigint AtomVecBondGran::memory_usage()
+{
+  bigint bytes = AtomVecBond::memory_usage();
+  bytes += (bigint) nmax*allocated_slots*NHISTORY*sizeof(double);
+  return bytes;
+}

@@ -1,0 +1,524 @@
+/* ----------------------------------------------------------------------
+   failcast BONDGRAN package for LIGGGHTS-PUBLIC 3.8.0
+   Copyright (C) the failcast authors. GNU General Public License v2 or later.
+------------------------------------------------------------------------- */
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "bond_gran_brittle.h"
+#include "bond_gran_exclusion.h"
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix.h"
+#include "force.h"
+#include "math_const.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace BondGran;
+using MathConst::MY_PI;
+
+static const char REBUILD_FIX_ID[] = "failcast_bond_rebuild";
+static const double NO_BOND_LIMIT = 1.0e300;
+
+namespace {
+
+inline double dot3(const double *a, const double *b)
+{
+  return a[0]*b[0] + a[1]*b[1] + a[2]*b[2];
+}
+
+inline void cross3(const double *a, const double *b, double *out)
+{
+  out[0] = a[1]*b[2] - a[2]*b[1];
+  out[1] = a[2]*b[0] - a[0]*b[2];
+  out[2] = a[0]*b[1] - a[1]*b[0];
+}
+
+/* A vector stored perpendicular to the bond axis (shear force, bending
+   moment) follows the pair: spin it with the pair's mean rotation about the
+   axis, then drop what now points along the new axis, keeping its length. */
+void carry_into_frame(double *vec, const double *axis, double spin_angle)
+{
+  const double length_sq = dot3(vec,vec);
+  if (length_sq == 0.0) return;
+  double turned[3];
+  cross3(axis,vec,turned);
+  for (int k = 0; k < 3; k++) vec[k] += spin_angle*turned[k];
+  const double along = dot3(vec,axis);
+  for (int k = 0; k < 3; k++) vec[k] -= along*axis[k];
+  const double new_length_sq = dot3(vec,vec);
+  if (new_length_sq > 0.0) {
+    const double scale = sqrt(length_sq/new_length_sq);
+    for (int k = 0; k < 3; k++) vec[k] *= scale;
+  }
+}
+
+/* Cross-section and spring constants of one bond. */
+struct BondSprings {
+  double radius, area, inertia, polar;  // R, A = pi R^2, I = pi R^4/4, J = 2I
+  double normal, shear, twist, bend;    // k_n, k_s, k_t, k_b
+
+  BondSprings(double youngs, double poisson, double multiplier,
+              double ri, double rj, double length0)
+  {
+    radius = multiplier*0.5*(ri + rj);
+    area = MY_PI*radius*radius;
+    inertia = 0.25*MY_PI*radius*radius*radius*radius;
+    polar = 2.0*inertia;
+    const double shear_modulus = youngs/(2.0*(1.0 + poisson));
+    normal = youngs*area/length0;
+    shear = shear_modulus*area/length0;
+    twist = shear_modulus*polar/length0;
+    bend = youngs*inertia/length0;
+  }
+};
+
+}  // namespace
+
+/* ---------------------------------------------------------------------- */
+
+BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
+{
+  youngs = poisson = cohesion = tan_friction = radius_multiplier = damping = NULL;
+  bending_factor = 0.5;
+  lever_midpoint = 0;
+  dt_safety = 0.5;
+  dt_critical = NO_BOND_LIMIT;
+  check_pending = true;
+  nbroken_run = 0;
+  rebuild_fix = NULL;
+}
+
+BondGranBrittle::~BondGranBrittle()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(youngs);
+    memory->destroy(poisson);
+    memory->destroy(cohesion);
+    memory->destroy(tan_friction);
+    memory->destroy(radius_multiplier);
+    memory->destroy(damping);
+  }
+}
+
+void BondGranBrittle::allocate()
+{
+  allocated = 1;
+  const int n = atom->nbondtypes;
+  memory->create(setflag,n+1,"bond:setflag");
+  memory->create(youngs,n+1,"bond:youngs");
+  memory->create(poisson,n+1,"bond:poisson");
+  memory->create(cohesion,n+1,"bond:cohesion");
+  memory->create(tan_friction,n+1,"bond:tan_friction");
+  memory->create(radius_multiplier,n+1,"bond:radius_multiplier");
+  memory->create(damping,n+1,"bond:damping");
+  for (int i = 1; i <= n; i++) setflag[i] = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondGranBrittle::settings(int narg, char **arg)
+{
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    if (iarg+1 >= narg)
+      error->all(FLERR,"Illegal bond_style gran/brittle command: keyword without value");
+    if (strcmp(arg[iarg],"bending_factor") == 0) {
+      bending_factor = force->numeric(FLERR,arg[iarg+1]);
+      if (bending_factor <= 0.0)
+        error->all(FLERR,"bond_style gran/brittle: bending_factor must be > 0");
+    } else if (strcmp(arg[iarg],"lever_arm") == 0) {
+      if (strcmp(arg[iarg+1],"radius") == 0) lever_midpoint = 0;
+      else if (strcmp(arg[iarg+1],"midpoint") == 0) lever_midpoint = 1;
+      else error->all(FLERR,"bond_style gran/brittle: lever_arm must be radius or midpoint");
+    } else if (strcmp(arg[iarg],"dt_safety") == 0) {
+      dt_safety = force->numeric(FLERR,arg[iarg+1]);
+      if (dt_safety <= 0.0)
+        error->all(FLERR,"bond_style gran/brittle: dt_safety must be > 0");
+    } else {
+      char msg[256];
+      snprintf(msg,sizeof(msg),"bond_style gran/brittle: unknown keyword '%s'",arg[iarg]);
+      error->all(FLERR,msg);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+static double positive_value(Error *error, Force *force, const char *name, char *text,
+                             bool zero_allowed)
+{
+  const double value = force->numeric(FLERR,text);
+  if (value < 0.0 || (value == 0.0 && !zero_allowed)) {
+    char msg[256];
+    snprintf(msg,sizeof(msg),"bond_coeff gran/brittle: %s must be %s, got %s",
+             name, zero_allowed ? ">= 0" : "> 0", text);
+    error->all(FLERR,msg);
+  }
+  return value;
+}
+
+void BondGranBrittle::coeff(int narg, char **arg)
+{
+  if (narg < 5 || (narg-5) % 2 != 0)
+    error->all(FLERR,"Illegal bond_coeff gran/brittle command: expected "
+               "'T E_b nu_b c_b tan_phi_b [radius_multiplier L] [damping B]'");
+  if (!allocated) allocate();
+
+  int ilo,ihi;
+  force->bounds(arg[0],atom->nbondtypes,ilo,ihi);
+
+  const double e_b = positive_value(error,force,"E_b",arg[1],false);
+  const double nu_b = force->numeric(FLERR,arg[2]);
+  if (nu_b <= -1.0 || nu_b >= 0.5)
+    error->all(FLERR,"bond_coeff gran/brittle: nu_b must lie in (-1, 0.5)");
+  const double c_b = positive_value(error,force,"c_b",arg[3],false);
+  const double tan_phi_b = positive_value(error,force,"tan_phi_b",arg[4],false);
+  double multiplier = 1.0, beta = 0.0;
+  for (int iarg = 5; iarg < narg; iarg += 2) {
+    if (strcmp(arg[iarg],"radius_multiplier") == 0)
+      multiplier = positive_value(error,force,"radius_multiplier",arg[iarg+1],false);
+    else if (strcmp(arg[iarg],"damping") == 0)
+      beta = positive_value(error,force,"damping",arg[iarg+1],true);
+    else {
+      char msg[256];
+      snprintf(msg,sizeof(msg),"bond_coeff gran/brittle: unknown keyword '%s'",arg[iarg]);
+      error->all(FLERR,msg);
+    }
+  }
+
+  for (int i = ilo; i <= ihi; i++) {
+    youngs[i] = e_b;
+    poisson[i] = nu_b;
+    cohesion[i] = c_b;
+    tan_friction[i] = tan_phi_b;
+    radius_multiplier[i] = multiplier;
+    damping[i] = beta;
+    setflag[i] = 1;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondGranBrittle::init_style()
+{
+  if (atom->bond_hist == NULL || !atom->radius_flag || !atom->omega_flag || !atom->rmass_flag)
+    error->all(FLERR,"Bond style gran/brittle requires atom style hybrid granular bond/gran");
+  if (force->newton_bond)
+    error->all(FLERR,"Bond style gran/brittle requires newton_bond off (use 'newton off')");
+  if (!comm->ghost_velocity)
+    error->all(FLERR,"Bond style gran/brittle requires ghost velocities "
+               "('communicate single vel yes')");
+
+  if (modify->find_fix(REBUILD_FIX_ID) < 0) {
+    char *fixarg[3];
+    fixarg[0] = (char *) REBUILD_FIX_ID;
+    fixarg[1] = (char *) "all";
+    fixarg[2] = (char *) "bond/gran/rebuild";
+    modify->add_fix(3,fixarg);
+  }
+  rebuild_fix = modify->fix[modify->find_fix(REBUILD_FIX_ID)];
+  check_pending = true;
+  nbroken_run = 0;
+}
+
+/* ----------------------------------------------------------------------
+   slot of the bond to partner_tag in local atom i's bond list
+------------------------------------------------------------------------- */
+
+int BondGranBrittle::partner_slot(int i, int partner_tag) const
+{
+  const int *partners = atom->bond_atom[i];
+  for (int m = 0; m < atom->num_bond[i]; m++)
+    if (partners[m] == partner_tag) return m;
+  error->one(FLERR,"Bond gran/brittle: bond missing from its partner's list");
+  return -1;
+}
+
+/* ----------------------------------------------------------------------
+   critical time step of the bond network: for every particle, the square
+   root of its mass over the summed normal stiffness of its bonds, and of
+   its moment of inertia over the summed rotational stiffness (bending,
+   twisting and the shear spring acting at the lever arm)
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::check_time_step()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+
+  double *k_translation, *k_rotation;
+  memory->create(k_translation,nall,"bond:k_translation");
+  memory->create(k_rotation,nall,"bond:k_rotation");
+  for (int i = 0; i < nall; i++) k_translation[i] = k_rotation[i] = 0.0;
+
+  for (int n = 0; n < nbondlist; n++) {
+    const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
+    const double *hist = atom->bond_hist[i1][bondlist[n][3]];
+    if (is_broken(hist)) continue;
+    double d[3] = {x[i2][0]-x[i1][0], x[i2][1]-x[i1][1], x[i2][2]-x[i1][2]};
+    const double length = sqrt(dot3(d,d));
+    const double length0 = hist[STATE] == UNSET ? length : hist[LENGTH0];
+    BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
+                  radius[i1],radius[i2],length0);
+    const int ends[2] = {i1,i2};
+    for (int e = 0; e < 2; e++) {
+      const int i = ends[e];
+      if (i >= nlocal) continue;
+      const double lever = lever_midpoint ? 0.5*length : radius[i];
+      k_translation[i] += k.normal;
+      k_rotation[i] += bending_factor*k.bend + k.twist + k.shear*lever*lever;
+    }
+  }
+
+  double dt_local = NO_BOND_LIMIT;
+  for (int i = 0; i < nlocal; i++) {
+    if (k_translation[i] <= 0.0) continue;
+    const double inertia = 0.4*rmass[i]*radius[i]*radius[i];
+    dt_local = fmin(dt_local,sqrt(rmass[i]/k_translation[i]));
+    dt_local = fmin(dt_local,sqrt(inertia/k_rotation[i]));
+  }
+  memory->destroy(k_translation);
+  memory->destroy(k_rotation);
+  MPI_Allreduce(&dt_local,&dt_critical,1,MPI_DOUBLE,MPI_MIN,world);
+
+  if (update->dt > dt_safety*dt_critical) {
+    char msg[512];
+    snprintf(msg,sizeof(msg),"Time step exceeds the safe fraction of the bond network's "
+             "critical time step: dt = %g s > dt_safety %g x critical %g s; lower the time step",
+             update->dt,dt_safety,dt_critical);
+    error->all(FLERR,msg);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondGranBrittle::compute(int eflag, int vflag)
+{
+  if (eflag || vflag) ev_setup(eflag,vflag);
+  else evflag = 0;
+
+  if (check_pending) {
+    check_time_step();
+    check_pending = false;
+  }
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  double **f = atom->f;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  int *tag = atom->tag;
+  double ***bond_hist = atom->bond_hist;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  // a run's setup evaluates forces at a step already integrated: it must not
+  // add a second increment to the springs (as LIGGGHTS' contact history)
+  const double dt = update->setupflag ? 0.0 : update->dt;
+
+  int nbroken_local = 0;
+
+  for (int n = 0; n < nbondlist; n++) {
+    const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
+    double *hist = bond_hist[i1][bondlist[n][3]];
+    if (is_broken(hist)) continue;
+
+    // Evaluate every bond from its lower-tag end so that the two processors
+    // holding a bond across their boundary compute bit-identical histories.
+    const int a = tag[i1] < tag[i2] ? i1 : i2;
+    const int b = a == i1 ? i2 : i1;
+
+    double axis[3] = {x[b][0]-x[a][0], x[b][1]-x[a][1], x[b][2]-x[a][2]};
+    const double length = sqrt(dot3(axis,axis));
+    if (length <= 0.0) error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
+    for (int k = 0; k < 3; k++) axis[k] /= length;
+
+    if (hist[STATE] == UNSET) {
+      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
+      hist[STATE] = INTACT;
+      hist[LENGTH0] = length;
+    }
+    const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
+                        radius[a],radius[b],hist[LENGTH0]);
+
+    // relative motion of b against a at the points where the shear force acts
+    const double lever_a = lever_midpoint ? 0.5*length : radius[a];
+    const double lever_b = lever_midpoint ? 0.5*length : radius[b];
+    double spin_a[3], spin_b[3];
+    cross3(omega[a],axis,spin_a);
+    cross3(omega[b],axis,spin_b);
+    double slip[3], rel_spin[3];
+    for (int c = 0; c < 3; c++) {
+      slip[c] = (v[b][c] - lever_b*spin_b[c]) - (v[a][c] + lever_a*spin_a[c]);
+      rel_spin[c] = omega[b][c] - omega[a][c];
+    }
+    const double slip_n = dot3(slip,axis);
+    const double spin_n = dot3(rel_spin,axis);
+    double slip_t[3], spin_t[3];
+    for (int c = 0; c < 3; c++) {
+      slip_t[c] = slip[c] - slip_n*axis[c];
+      spin_t[c] = rel_spin[c] - spin_n*axis[c];
+    }
+
+    // incremental shear force, twisting and bending moments (acting on b)
+    double *shear = &hist[SHEAR], *bend = &hist[BEND];
+    double mean_spin[3];
+    for (int c = 0; c < 3; c++) mean_spin[c] = 0.5*(omega[a][c] + omega[b][c]);
+    const double pair_spin = dot3(mean_spin,axis)*dt;
+    carry_into_frame(shear,axis,pair_spin);
+    carry_into_frame(bend,axis,pair_spin);
+    for (int c = 0; c < 3; c++) {
+      shear[c] -= k.shear*slip_t[c]*dt;
+      bend[c] -= k.bend*spin_t[c]*dt;
+    }
+    hist[TWIST] -= k.twist*spin_n*dt;
+
+    const double stretch = length - hist[LENGTH0];
+    const double normal_force = k.normal*stretch;          // tension positive
+    const double bend_applied = bending_factor*sqrt(dot3(bend,bend));
+    const double sigma = normal_force/k.area + bend_applied*k.radius/k.inertia;
+    const double tau = sqrt(dot3(shear,shear))/k.area + fabs(hist[TWIST])*k.radius/k.polar;
+    const double c_b = cohesion[type], tan_phi = tan_friction[type];
+    const bool breaks = sigma >= c_b/tan_phi || tau >= c_b - sigma*tan_phi;
+
+    if (breaks) {
+      for (int c = 0; c < NHISTORY; c++) hist[c] = 0.0;
+      hist[STATE] = BROKEN;
+      hist[BROKEN_AT] = (double) update->ntimestep;
+      // count each bond once: a bond across processors is listed on both
+      if (i2 < nlocal || i1 == a) nbroken_local++;
+    } else {
+      double force_b[3], moment_b[3], shear_total[3];
+      const double beta = damping[type];
+      double damp_n = 0.0, damp_t = 0.0, damp_twist = 0.0, damp_bend = 0.0;
+      if (beta > 0.0) {
+        const double mass = rmass[a]*rmass[b]/(rmass[a] + rmass[b]);
+        const double inertia_a = 0.4*rmass[a]*radius[a]*radius[a];
+        const double inertia_b = 0.4*rmass[b]*radius[b]*radius[b];
+        const double inertia = inertia_a*inertia_b/(inertia_a + inertia_b);
+        damp_n = 2.0*beta*sqrt(mass*k.normal);
+        damp_t = 2.0*beta*sqrt(mass*k.shear);
+        damp_twist = 2.0*beta*sqrt(inertia*k.twist);
+        damp_bend = 2.0*beta*sqrt(inertia*bending_factor*k.bend);
+      }
+      for (int c = 0; c < 3; c++) {
+        shear_total[c] = shear[c] - damp_t*slip_t[c];
+        force_b[c] = (-normal_force - damp_n*slip_n)*axis[c] + shear_total[c];
+        moment_b[c] = (hist[TWIST] - damp_twist*spin_n)*axis[c]
+                      + bending_factor*bend[c] - damp_bend*spin_t[c];
+      }
+      // the shear force acts at each particle's lever arm along the axis
+      double arm_torque[3];
+      cross3(axis,shear_total,arm_torque);
+      if (a < nlocal) {
+        for (int c = 0; c < 3; c++) {
+          f[a][c] -= force_b[c];
+          torque[a][c] += -lever_a*arm_torque[c] - moment_b[c];
+        }
+      }
+      if (b < nlocal) {
+        for (int c = 0; c < 3; c++) {
+          f[b][c] += force_b[c];
+          torque[b][c] += -lever_b*arm_torque[c] + moment_b[c];
+        }
+      }
+      if (evflag) {
+        const double ebond = 0.5*k.normal*stretch*stretch
+                             + 0.5*dot3(shear,shear)/k.shear
+                             + 0.5*hist[TWIST]*hist[TWIST]/k.twist
+                             + 0.5*bending_factor*dot3(bend,bend)/k.bend;
+        const double fbond = -normal_force/length;
+        ev_tally(a,b,nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
+      }
+    }
+
+    // keep the partner's copy of a bond between two local atoms identical
+    if (i2 < nlocal) {
+      double *twin = bond_hist[i2][partner_slot(i2,tag[i1])];
+      memcpy(twin,hist,sizeof(double)*NHISTORY);
+    }
+  }
+
+  // a broken pair joins the contact model at the next step's neighbor build
+  int nbroken_step = nbroken_local;
+  if (comm->nprocs > 1)
+    MPI_Allreduce(&nbroken_local,&nbroken_step,1,MPI_INT,MPI_SUM,world);
+  if (nbroken_step > 0) {
+    nbroken_run += nbroken_step;
+    rebuild_fix->next_reneighbor = update->ntimestep + 1;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double BondGranBrittle::equilibrium_distance(int)
+{
+  // each bond keeps its own rest length (its length when first evaluated)
+  return 0.0;
+}
+
+void BondGranBrittle::write_restart(FILE *fp)
+{
+  const int n = atom->nbondtypes;
+  fwrite(&youngs[1],sizeof(double),n,fp);
+  fwrite(&poisson[1],sizeof(double),n,fp);
+  fwrite(&cohesion[1],sizeof(double),n,fp);
+  fwrite(&tan_friction[1],sizeof(double),n,fp);
+  fwrite(&radius_multiplier[1],sizeof(double),n,fp);
+  fwrite(&damping[1],sizeof(double),n,fp);
+  fwrite(&bending_factor,sizeof(double),1,fp);
+  fwrite(&dt_safety,sizeof(double),1,fp);
+  fwrite(&lever_midpoint,sizeof(int),1,fp);
+}
+
+void BondGranBrittle::read_restart(FILE *fp)
+{
+  allocate();
+  const int n = atom->nbondtypes;
+  double *arrays[6] = {youngs,poisson,cohesion,tan_friction,radius_multiplier,damping};
+  if (comm->me == 0) {
+    size_t got = 0;
+    for (int a = 0; a < 6; a++) got += fread(&arrays[a][1],sizeof(double),n,fp);
+    got += fread(&bending_factor,sizeof(double),1,fp);
+    got += fread(&dt_safety,sizeof(double),1,fp);
+    got += fread(&lever_midpoint,sizeof(int),1,fp);
+    if (got != (size_t) (6*n + 3)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
+  }
+  for (int a = 0; a < 6; a++) MPI_Bcast(&arrays[a][1],n,MPI_DOUBLE,0,world);
+  MPI_Bcast(&bending_factor,1,MPI_DOUBLE,0,world);
+  MPI_Bcast(&dt_safety,1,MPI_DOUBLE,0,world);
+  MPI_Bcast(&lever_midpoint,1,MPI_INT,0,world);
+  for (int i = 1; i <= n; i++) setflag[i] = 1;
+}
+
+/* ----------------------------------------------------------------------
+   normal-spring energy and central force of the bond between i and j
+------------------------------------------------------------------------- */
+
+double BondGranBrittle::single(int type, double rsq, int i, int j, double &fforce)
+{
+  fforce = 0.0;
+  if (i >= atom->nlocal) return 0.0;
+  const double *hist = atom->bond_hist[i][partner_slot(i,atom->tag[j])];
+  if (hist[STATE] != INTACT) return 0.0;
+  const double length = sqrt(rsq);
+  const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
+                      atom->radius[i],atom->radius[j],hist[LENGTH0]);
+  const double stretch = length - hist[LENGTH0];
+  if (length > 0.0) fforce = -k.normal*stretch/length;
+  return 0.5*k.normal*stretch*stretch;
+}

@@ -1,0 +1,1 @@
+"""failcast: failure prediction from pseudo acoustic emission of DEM rock samples."""

@@ -1,0 +1,80 @@
+"""LIGGGHTS data files of bonded spheres (atom_style hybrid granular bond/gran).
+
+Atom lines are ``id type x y z diameter density molecule``; bonds are listed
+once each in a ``Bonds`` section (read_data stores them on both atoms under
+``newton off``).  Files are written atomically.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class BondedSpheres:
+    positions: np.ndarray  # (N, 3) m
+    radii: np.ndarray  # (N,) m
+    density: float  # kg/m^3
+    bonds: np.ndarray  # (M, 2) zero-based particle indices
+    box: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` so that ``path`` is either absent, old, or complete."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, staged = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(handle, "w") as out:
+            out.write(text)
+        os.replace(staged, path)
+    except BaseException:
+        os.unlink(staged)
+        raise
+
+
+def write_data_file(path: Path, spheres: BondedSpheres, title: str = "bonded spheres") -> None:
+    positions = np.asarray(spheres.positions, dtype=float)
+    bonds = np.asarray(spheres.bonds, dtype=int).reshape(-1, 2)
+    lines = [f"LIGGGHTS data file: {title}, {len(positions)} particles, {len(bonds)} bonds "
+             "(failcast)", "",
+             f"{len(positions)} atoms", f"{len(bonds)} bonds", "1 atom types", "1 bond types", ""]
+    for (lo, hi), axis in zip(spheres.box, "xyz"):
+        lines.append(f"{lo:.17g} {hi:.17g} {axis}lo {axis}hi")
+    lines += ["", "Atoms", ""]
+    for index, (position, radius) in enumerate(zip(positions, spheres.radii), start=1):
+        x, y, z = position
+        lines.append(f"{index} 1 {x:.17g} {y:.17g} {z:.17g} {2 * radius:.17g} "
+                     f"{spheres.density:.17g} 1")
+    if len(bonds):  # LIGGGHTS rejects an empty Bonds section
+        lines += ["", "Bonds", ""]
+        lines += [f"{n} 1 {i + 1} {j + 1}" for n, (i, j) in enumerate(bonds, start=1)]
+    write_atomically(path, "\n".join(lines) + "\n")
+
+
+def read_data_file(path: Path) -> BondedSpheres:
+    """Parse a file written by :func:`write_data_file` (used to check round trips)."""
+    sections: dict[str, list[list[str]]] = {}
+    header: list[list[str]] = []
+    current = header
+    for raw in Path(path).read_text().splitlines()[1:]:
+        words = raw.split()
+        if not words:
+            continue
+        if len(words) == 1 and words[0] in ("Atoms", "Bonds"):
+            current = sections.setdefault(words[0], [])
+        else:
+            current.append(words)
+    box = tuple((float(w[0]), float(w[1])) for w in header if len(w) == 4 and w[2].endswith("lo"))
+    atoms = np.array(sorted(sections["Atoms"], key=lambda w: int(w[0])), dtype=float)
+    bonds = np.array([[int(w[2]) - 1, int(w[3]) - 1] for w in sections.get("Bonds", [])],
+                     dtype=int).reshape(-1, 2)
+    densities = np.unique(atoms[:, 6])
+    if len(densities) != 1:
+        raise ValueError(f"{path}: expected one density, found {densities}")
+    return BondedSpheres(atoms[:, 2:5], atoms[:, 5] / 2, float(densities[0]), bonds, box)

@@ -1,0 +1,305 @@
+"""Build and run the project's LIGGGHTS.
+
+The engine is LIGGGHTS-PUBLIC 3.8.0 from Debian's source package, mended so
+that GCC 12 compiles it, with the project's BONDGRAN package (``engine/BONDGRAN``)
+added.  The binary lands in ``.cache/engine/<key>/`` where ``key`` hashes every
+input of the build, so it is built once and reused until a source changes.
+
+Command line: ``failcast-engine build`` (prints the binary's path) and
+``failcast-engine path``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tarfile
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+ENGINE_DIR = REPO_ROOT / "engine"
+PACKAGE_DIR = ENGINE_DIR / "BONDGRAN"
+MAKEFILE = ENGINE_DIR / "Makefile.failcast"
+CACHE_DIR = Path(os.environ.get("FAILCAST_CACHE", REPO_ROOT / ".cache")) / "engine"
+SOURCE_TARBALL = "liggghts_3.8.0+repack1.orig.tar.xz"
+SOURCE_TOP = "LIGGGHTS-PUBLIC-3.8.0"
+BUILD_PACKAGES = ["g++", "make", "xz-utils", "dpkg-dev", "libopenmpi-dev", "openmpi-bin"]
+DEB_SRC_LIST = Path("/etc/apt/sources.list.d/failcast-deb-src.sources")
+
+
+class EngineError(RuntimeError):
+    """The engine could not be built or a run of it failed."""
+
+
+@dataclass(frozen=True)
+class SourcePatch:
+    """One textual edit of the LIGGGHTS source: ``old`` must occur ``count`` times."""
+
+    path: str
+    old: str
+    new: str
+    why: str
+    count: int = 1
+
+
+# Each edit is checked to apply exactly as often as stated, so a different
+# upstream tarball fails loudly instead of building something unexpected.
+SOURCE_PATCHES = [
+    SourcePatch(
+        "src/utils.h",
+        "return static_cast< std::ostringstream & >(( std::ostringstream() << std::dec << a ) ).str();",
+        "std::ostringstream out; out << std::dec << a; return out.str();",
+        "GCC 12 rejects binding a temporary ostringstream to a non-const reference",
+    ),
+    SourcePatch(
+        "src/finish.cpp",
+        "if (neighbor->lists[m]->numneigh > 0) {",
+        "if (neighbor->lists[m]->numneigh != NULL) {",
+        "GCC 12 rejects ordering a pointer against 0",
+    ),
+    SourcePatch(
+        "src/neigh_bond.cpp",
+        "bondlist[nbondlist][3] = 0; ",
+        "bondlist[nbondlist][3] = m; // slot of the bond in atom i's list (BONDGRAN)",
+        "bond/gran keeps bond history per atom slot; the bond list names the slot",
+        count=2,
+    ),
+    SourcePatch(
+        "src/neigh_gran.cpp",
+        "if (exclude && exclusion(i,j,type[i],type[j],mask,molecule)) continue;",
+        "if (exclude && exclusion(i,j,type[i],type[j],mask,molecule)) continue;\n"
+        "      if (bondgran_intact_bond(atom,i,j)) continue; // BONDGRAN: a bond, not a contact",
+        "particles joined by an intact bond interact through the bond only",
+        count=8,
+    ),
+    SourcePatch(
+        "src/neigh_gran.cpp",
+        '#include "neighbor.h"',
+        '#include "neighbor.h"\n#include "bond_gran_exclusion.h"',
+        "declares bondgran_intact_bond",
+    ),
+]
+
+# Files that need VTK but lack the LAMMPS_VTK guard their siblings have: the
+# build (without VTK) wraps each whole file in that guard.
+VTK_ONLY_FILES = ["src/dump_mesh_vtk.h", "src/dump_mesh_vtk.cpp"]
+
+
+def _sha256_of(paths: list[Path]) -> str:
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def build_key() -> str:
+    """Hash of everything the binary depends on (sources, Makefile, edits)."""
+    inputs = sorted(PACKAGE_DIR.glob("*.[ch]*")) + [MAKEFILE]
+    digest = hashlib.sha256(_sha256_of(inputs).encode())
+    digest.update(SOURCE_TARBALL.encode())
+    for patch in SOURCE_PATCHES:
+        digest.update(repr((patch.path, patch.old, patch.new, patch.count)).encode())
+    digest.update(repr(VTK_ONLY_FILES).encode())
+    return digest.hexdigest()[:16]
+
+
+def binary_path() -> Path:
+    """Where the binary for the current sources lives (built or not)."""
+    return CACHE_DIR / build_key() / "liggghts"
+
+
+def _run(cmd: list[str], log: Path | None = None, cwd: Path | None = None) -> None:
+    if log is None:
+        result = subprocess.run(cmd, cwd=cwd)
+    else:
+        with open(log, "ab") as handle:
+            result = subprocess.run(cmd, cwd=cwd, stdout=handle, stderr=subprocess.STDOUT)
+    if result.returncode != 0:
+        where = f"; see {log}" if log else ""
+        raise EngineError(f"command failed ({result.returncode}): {' '.join(cmd)}{where}")
+
+
+def ensure_build_dependencies(log: Path) -> None:
+    """Install the compiler, MPI and apt source tools on Debian if missing."""
+    missing = [tool for tool in ("mpic++", "make", "xz", "dpkg-source") if shutil.which(tool) is None]
+    if not missing:
+        return
+    if os.geteuid() != 0 or shutil.which("apt-get") is None:
+        raise EngineError(f"missing build tools {missing}; install: {' '.join(BUILD_PACKAGES)}")
+    _run(["apt-get", "update", "-q"], log)
+    env_cmd = ["env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "install", "-y", "-q"]
+    _run(env_cmd + BUILD_PACKAGES, log)
+
+
+def _ensure_deb_src_entry() -> None:
+    """Add a deb-src twin of the machine's Debian entries (apt-get source needs it)."""
+    listing = Path("/etc/apt/sources.list.d/debian.sources")
+    if DEB_SRC_LIST.exists() or not listing.exists():
+        return
+    stanzas = [s for s in listing.read_text().split("\n\n") if "Types: deb" in s]
+    src = "\n\n".join(s.replace("Types: deb", "Types: deb-src", 1) for s in stanzas)
+    DEB_SRC_LIST.write_text(src.strip() + "\n")
+
+
+def fetch_source(log: Path) -> Path:
+    """Debian's LIGGGHTS orig tarball, downloaded once into the cache."""
+    source_dir = CACHE_DIR / "source"
+    tarball = source_dir / SOURCE_TARBALL
+    if tarball.exists():
+        return tarball
+    source_dir.mkdir(parents=True, exist_ok=True)
+    _ensure_deb_src_entry()
+    _run(["apt-get", "update", "-q"], log)
+    # apt-get source also asks for the Debian patch tarball, which the archive
+    # no longer serves, and then exits non-zero: only the orig tarball matters.
+    with open(log, "ab") as handle:
+        subprocess.run(["apt-get", "source", "--download-only", "liggghts"], cwd=source_dir,
+                       stdout=handle, stderr=subprocess.STDOUT)
+    if not tarball.exists():
+        raise EngineError(f"apt-get source did not deliver {SOURCE_TARBALL}; see {log}")
+    return tarball
+
+
+def apply_source_patches(tree: Path) -> None:
+    for patch in SOURCE_PATCHES:
+        target = tree / patch.path
+        text = target.read_text()
+        found = text.count(patch.old)
+        if found != patch.count:
+            raise EngineError(f"{patch.path}: expected {patch.count} x {patch.old!r}, found {found}")
+        target.write_text(text.replace(patch.old, patch.new))
+    for name in VTK_ONLY_FILES:
+        target = tree / name
+        target.write_text(f"#ifdef LAMMPS_VTK\n{target.read_text()}\n#endif // LAMMPS_VTK\n")
+
+
+def project_commit() -> str:
+    try:
+        out = subprocess.run(["git", "-C", str(REPO_ROOT), "describe", "--always", "--dirty"],
+                             capture_output=True, text=True, check=True)
+        return out.stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def _prepared_tree(tarball: Path, scratch: Path) -> Path:
+    """A fresh, patched source tree with the MOLECULE and BONDGRAN packages in src/."""
+    with tarfile.open(tarball) as archive:
+        archive.extractall(scratch, filter="data")
+    tree = scratch / SOURCE_TOP
+    apply_source_patches(tree)
+    src = tree / "src"
+    # what `make yes-molecule` does: BONDGRAN's atom style derives from MOLECULE's
+    for source in list((src / "MOLECULE").glob("*.[ch]*")) + list(PACKAGE_DIR.glob("*.[ch]*")):
+        shutil.copy2(source, src / source.name)
+    shutil.copy2(MAKEFILE, src / "MAKE" / MAKEFILE.name)
+    (src / "version_liggghts_branch.txt").write_text(
+        f"LIGGGHTS-PUBLIC+failcast-BONDGRAN (project {project_commit()}, build {build_key()})\n")
+    return tree
+
+
+def _sync_tree(fresh: Path, work: Path) -> None:
+    """Make ``work`` hold ``fresh``'s files, touching only those that differ,
+    so make recompiles just what changed since the last build."""
+    for source in fresh.rglob("*"):
+        if source.is_dir():
+            continue
+        target = work / source.relative_to(fresh)
+        if target.exists() and target.read_bytes() == source.read_bytes():
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, target)
+    generated = ("style_", "version_liggghts.h", "lmpinstalledpkgs")
+    for stale in (work / "src").glob("*.[ch]*"):
+        if not (fresh / "src" / stale.name).exists() and not stale.name.startswith(generated):
+            stale.unlink()
+
+
+def build(jobs: int | None = None, force: bool = False) -> Path:
+    """Build the engine unless the binary for the current sources exists."""
+    target = binary_path()
+    if target.exists() and not force:
+        return target
+    CACHE_DIR.mkdir(parents=True, exist_ok=True)
+    log = CACHE_DIR / f"build-{build_key()}.log"
+    log.unlink(missing_ok=True)
+    ensure_build_dependencies(log)
+    tarball = fetch_source(log)
+    work = CACHE_DIR / "work"
+    with tempfile.TemporaryDirectory(dir=CACHE_DIR, prefix="fresh-") as scratch:
+        _sync_tree(_prepared_tree(tarball, Path(scratch)), work)
+    src = work / "src"
+    _run(["make", f"-j{jobs or os.cpu_count() or 1}", "failcast"], log, cwd=src)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staged = target.with_suffix(".partial")
+    shutil.copy2(src / "lmp_failcast", staged)
+    staged.replace(target)  # atomic: a half-copied binary never has the final name
+    return target
+
+
+def _first_error_line(text: str) -> str | None:
+    for line in text.splitlines():
+        if line.startswith("ERROR"):
+            return line.strip()
+    return None
+
+
+def run_deck(deck: Path, *, ranks: int = 1, variables: dict[str, object] | None = None,
+             binary: Path | None = None, timeout: float | None = None) -> Path:
+    """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
+
+    ``variables`` become ``-var NAME VALUE``.  A failing run raises
+    EngineError naming the log and the engine's first ERROR line.
+    """
+    binary = binary or binary_path()
+    if not binary.exists():
+        raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
+    deck = Path(deck).resolve()
+    log = deck.parent / f"{deck.name}.log"
+    command = [str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
+    for name, value in (variables or {}).items():
+        command += ["-var", name, str(value)]
+    if ranks > 1:
+        command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + command
+    try:
+        result = subprocess.run(command, cwd=deck.parent, capture_output=True, text=True,
+                                errors="replace", timeout=timeout)
+    except subprocess.TimeoutExpired as error:
+        raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
+    log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
+    # errors raised on one rank only reach the screen, not the log
+    error_line = _first_error_line(log_text) or _first_error_line(result.stdout)
+    if result.returncode != 0 or error_line:
+        raise EngineError(f"LIGGGHTS failed on {deck} (exit {result.returncode}): "
+                          f"{error_line or result.stderr.strip()[-300:]}; log: {log}")
+    return log
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="failcast-engine", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    build_cmd = sub.add_parser("build", help="build LIGGGHTS with BONDGRAN (cached)")
+    build_cmd.add_argument("--jobs", type=int, default=None)
+    build_cmd.add_argument("--force", action="store_true", help="rebuild even if cached")
+    sub.add_parser("path", help="print where the binary for the current sources lives")
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "build":
+            print(build(args.jobs, args.force))
+        else:
+            print(binary_path())
+    except EngineError as error:
+        print(f"failcast-engine: {error}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
