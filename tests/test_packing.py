@@ -156,9 +156,9 @@ def test_data_file_round_trips(tiny_packing, tmp_path):
     assert title == (f"LIGGGHTS data file: bonded cylinder, {n} particles, "
                      f"{len(bonds)} bonds (failcast)")
     assert counts == {"atoms": n, "bonds": len(bonds)}
-    half_width = 1.5 * tiny_packing.cylinder_radius
+    half_width = 3.0 * tiny_packing.cylinder_radius
     assert box == [(-half_width, half_width), (-half_width, half_width),
-                   (-0.2 * tiny_packing.height, 1.2 * tiny_packing.height)]
+                   (-0.5 * tiny_packing.height, 1.5 * tiny_packing.height)]
     np.testing.assert_array_equal(atoms[:, 0], np.arange(1, n + 1))
     np.testing.assert_array_equal(atoms[:, 1], 1)
     np.testing.assert_array_equal(atoms[:, 2:5], tiny_packing.positions)

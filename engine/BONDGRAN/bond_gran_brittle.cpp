@@ -399,6 +399,9 @@ void BondGranBrittle::compute(int eflag, int vflag)
       for (int c = 0; c < NHISTORY; c++) hist[c] = 0.0;
       hist[STATE] = BROKEN;
       hist[BROKEN_AT] = (double) update->ntimestep;
+      // a negative type takes the bond out of the bond list at the next
+      // build, so its atoms may drift apart beyond the ghost cut-off
+      atom->bond_type[i1][bondlist[n][3]] = -type;
       // count each bond once: a bond across processors is listed on both
       if (i2 < nlocal || i1 == a) nbroken_local++;
     } else {
@@ -448,8 +451,9 @@ void BondGranBrittle::compute(int eflag, int vflag)
 
     // keep the partner's copy of a bond between two local atoms identical
     if (i2 < nlocal) {
-      double *twin = bond_hist[i2][partner_slot(i2,tag[i1])];
-      memcpy(twin,hist,sizeof(double)*NHISTORY);
+      const int twin_slot = partner_slot(i2,tag[i1]);
+      memcpy(bond_hist[i2][twin_slot],hist,sizeof(double)*NHISTORY);
+      atom->bond_type[i2][twin_slot] = atom->bond_type[i1][bondlist[n][3]];
     }
   }
 

@@ -71,6 +71,20 @@ SOURCE_PATCHES = [
         count=2,
     ),
     SourcePatch(
+        "src/neigh_bond.cpp",
+        "    for (m = 0; m < num_bond[i]; m++) {\n      atom1 = atom->map(bond_atom[i][m]);",
+        "    for (m = 0; m < num_bond[i]; m++) {\n"
+        "      if (bond_type[i][m] <= 0) continue; // switched off (BONDGRAN: broken)\n"
+        "      atom1 = atom->map(bond_atom[i][m]);",
+        "a broken bond leaves the bond list at once, not only after the next run's init",
+    ),
+    SourcePatch(
+        "src/neigh_bond.cpp",
+        'memory->grow(bondlist,maxbond,3,"neighbor:bondlist");',
+        'memory->grow(bondlist,maxbond,4,"neighbor:bondlist");',
+        "bond_partial grew the 4-column bond list with 3 columns (a buffer overrun)",
+    ),
+    SourcePatch(
         "src/neigh_gran.cpp",
         "if (exclude && exclusion(i,j,type[i],type[j],mask,molecule)) continue;",
         "if (exclude && exclusion(i,j,type[i],type[j],mask,molecule)) continue;\n"
@@ -263,7 +277,9 @@ def run_deck(deck: Path, *, ranks: int = 1, variables: dict[str, object] | None 
         raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
     deck = Path(deck).resolve()
     log = deck.parent / f"{deck.name}.log"
-    command = [str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
+    # unbuffered screen: an error raised on one rank is printed just before
+    # MPI_Abort, which would otherwise drop it with the stdio buffer
+    command = ["stdbuf", "-o0", str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
     for name, value in (variables or {}).items():
         command += ["-var", name, str(value)]
     if ranks > 1:

@@ -7,7 +7,8 @@ Definitions (stated once, used everywhere):
 - E: least-squares slope of stress against strain over the pre-peak
   checkpoints whose stress lies between ``LINEAR_WINDOW`` fractions of the
   UCS (the linear part: above the seating ramp, below damage).
-- Poisson's ratio: minus the slope of lateral strain against axial strain
+- Poisson's ratio: the slope of lateral strain (expansion positive) against
+  axial strain (compression positive)
   over the same checkpoints.
 - failure time (the main crack): the time of the checkpoint, at or after the
   peak, that closes the interval with the most bonds broken; time to failure
@@ -69,7 +70,8 @@ def macro_properties(checkpoints: pd.DataFrame) -> MacroProperties:
     ucs = float(stress[peak])
     window = _linear_part(checkpoints, peak, ucs)
     youngs = np.polyfit(window.strain, window.stress, 1)[0]
-    poisson = -np.polyfit(window.strain, window.lateral_strain, 1)[0]
+    # axial strain counts compression positive, lateral strain counts expansion positive
+    poisson = np.polyfit(window.strain, window.lateral_strain, 1)[0]
     failure = failure_index(checkpoints)
     return MacroProperties(
         youngs_modulus=float(youngs), ucs=ucs, poisson_ratio=float(poisson),

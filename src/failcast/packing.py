@@ -35,6 +35,10 @@ NEIGHBOURS_FOR_FIT = 12
 NEIGHBOURS_FOR_OVERLAP = 16
 
 
+BOX_RADII = 3.0  # data-file box half width, in cylinder radii
+BOX_HEIGHT_MARGIN = 0.5  # box extends this fraction of the height below and above
+
+
 @dataclass(frozen=True)
 class Packing:
     """Spheres packed into the cylinder 0 <= z <= height, sqrt(x^2 + y^2) <= cylinder_radius."""
@@ -405,12 +409,13 @@ def write_liggghts_data(path: Path | str, packing: Packing, bonds: np.ndarray,
                         density: float) -> None:
     """Write the bonded packing as a LIGGGHTS data file, atomically.
 
-    The box leaves half a cylinder radius beside the sample and a fifth of its
-    height above and below it, room for the loading platens.
+    The box reaches three cylinder radii from the axis and half the height
+    above and below the sample: room for the platens and for fragments thrown
+    off at failure (a particle leaving the box is lost).
     """
     _require_positive("density", density)
-    half_width = 1.5 * packing.cylinder_radius
+    half_width = BOX_RADII * packing.cylinder_radius
     box = ((-half_width, half_width), (-half_width, half_width),
-           (-0.2 * packing.height, 1.2 * packing.height))
+           (-BOX_HEIGHT_MARGIN * packing.height, (1 + BOX_HEIGHT_MARGIN) * packing.height))
     spheres = BondedSpheres(packing.positions, packing.radii, density, bonds, box)
     write_data_file(Path(path), spheres, title="bonded cylinder")
