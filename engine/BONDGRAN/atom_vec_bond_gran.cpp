@@ -8,6 +8,7 @@
 #include "atom_vec_bond_gran.h"
 #include "bond_gran_exclusion.h"
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "memory.h"
 
@@ -27,6 +28,9 @@ AtomVecBondGran::AtomVecBondGran(LAMMPS *lmp) : AtomVecBond(lmp)
 
 void AtomVecBondGran::settings(int narg, char **arg)
 {
+  // read_restart recreates the style without arguments; read_restart_settings
+  // then restores what the original atom_style line declared
+  if (narg == 0) return;
   if (narg != 4 || strcmp(arg[0],"n_bondtypes") != 0 || strcmp(arg[2],"bonds_per_atom") != 0)
     error->all(FLERR,"Illegal atom_style bond/gran command: "
                "expected 'n_bondtypes N bonds_per_atom M'");
@@ -40,9 +44,25 @@ void AtomVecBondGran::settings(int narg, char **arg)
 
 /* ---------------------------------------------------------------------- */
 
+void AtomVecBondGran::write_restart_settings(FILE *fp)
+{
+  AtomVecBond::write_restart_settings(fp);
+  fwrite(&declared_bonds_per_atom,sizeof(int),1,fp);
+}
+
+void AtomVecBondGran::read_restart_settings(FILE *fp)
+{
+  AtomVecBond::read_restart_settings(fp);
+  if (comm->me == 0 && fread(&declared_bonds_per_atom,sizeof(int),1,fp) != 1)
+    error->one(FLERR,"atom_style bond/gran: truncated restart file");
+  MPI_Bcast(&declared_bonds_per_atom,1,MPI_INT,0,world);
+}
+
 void AtomVecBondGran::init()
 {
   AtomVecBond::init();
+  if (declared_bonds_per_atom == 0)
+    error->all(FLERR,"atom_style bond/gran needs 'n_bondtypes N bonds_per_atom M'");
   if (atom->bond_per_atom > declared_bonds_per_atom) {
     char msg[256];
     sprintf(msg,"Data file needs %d bonds per atom, atom_style bond/gran declares "

@@ -27,6 +27,8 @@ class AtomVecBondGran : public AtomVecBond {
  public:
   AtomVecBondGran(class LAMMPS *);
   void settings(int, char **);
+  void write_restart_settings(FILE *);
+  void read_restart_settings(FILE *);
   void init();
   void grow(int);
   void grow_reset();

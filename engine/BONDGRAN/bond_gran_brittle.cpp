@@ -93,6 +93,7 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   check_pending = true;
   nbroken_run = 0;
   rebuild_fix = NULL;
+  elastic_energy_local = 0.0;
 }
 
 BondGranBrittle::~BondGranBrittle()
@@ -331,6 +332,7 @@ void BondGranBrittle::compute(int eflag, int vflag)
   const double dt = update->setupflag ? 0.0 : update->dt;
 
   int nbroken_local = 0;
+  elastic_energy_local = 0.0;
 
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
@@ -439,11 +441,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
           torque[b][c] += -lever_b*arm_torque[c] + moment_b[c];
         }
       }
+      const double ebond = 0.5*k.normal*stretch*stretch
+                           + 0.5*dot3(shear,shear)/k.shear
+                           + 0.5*hist[TWIST]*hist[TWIST]/k.twist
+                           + 0.5*bending_factor*dot3(bend,bend)/k.bend;
+      // half to each end this processor owns, so a bond across processors counts once
+      elastic_energy_local += 0.5*ebond*((a < nlocal) + (b < nlocal));
       if (evflag) {
-        const double ebond = 0.5*k.normal*stretch*stretch
-                             + 0.5*dot3(shear,shear)/k.shear
-                             + 0.5*hist[TWIST]*hist[TWIST]/k.twist
-                             + 0.5*bending_factor*dot3(bend,bend)/k.bend;
         const double fbond = -normal_force/length;
         ev_tally(a,b,nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
       }

@@ -20,7 +20,7 @@ ComputeBondBroken::ComputeBondBroken(LAMMPS *lmp, int &iarg, int narg, char **ar
 {
   if (narg != iarg) error->all(FLERR,"Illegal compute bond/broken command: no arguments expected");
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 5;
   extvector = 0;
   vector = new double[size_vector];
 }
@@ -43,7 +43,7 @@ void ComputeBondBroken::compute_vector()
   invoked_vector = update->ntimestep;
 
   // every bond is listed by both its atoms: count it at its lower-tag end
-  double counts_local[2] = {0.0, 0.0}, counts[2];
+  double counts_local[3] = {0.0, 0.0, bond->elastic_energy()}, counts[3];
   int *tag = atom->tag;
   for (int i = 0; i < atom->nlocal; i++)
     for (int m = 0; m < atom->num_bond[i]; m++) {
@@ -51,10 +51,11 @@ void ComputeBondBroken::compute_vector()
       counts_local[1] += 1.0;
       if (is_broken(atom->bond_hist[i][m])) counts_local[0] += 1.0;
     }
-  MPI_Allreduce(counts_local,counts,2,MPI_DOUBLE,MPI_SUM,world);
+  MPI_Allreduce(counts_local,counts,3,MPI_DOUBLE,MPI_SUM,world);
 
   vector[0] = counts[0];
   vector[1] = counts[1];
   vector[2] = counts[1] > 0.0 ? counts[0]/counts[1] : 0.0;
   vector[3] = bond->critical_timestep();
+  vector[4] = counts[2];
 }

@@ -4,11 +4,12 @@
 
    compute ID group bond/broken
 
-   Global vector of 4: [1] broken bonds, [2] bonds, [3] broken ratio,
+   Global vector of 5: [1] broken bonds, [2] bonds, [3] broken ratio,
    [4] critical time step of the bond network (s; from bond_style
-   gran/brittle, set at the start of every run).  Counted from the bond
-   history, so it is right after read_restart too.  The group is ignored:
-   all bonds are counted.
+   gran/brittle, set at the start of every run), [5] elastic energy stored
+   in the intact bonds at the last force evaluation (J).  Bonds are counted
+   from the bond history, so the counts are right after read_restart too.
+   The group is ignored: all bonds are counted.
 ------------------------------------------------------------------------- */
 
 #ifdef COMPUTE_CLASS

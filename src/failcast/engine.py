@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import json
 import os
 import shutil
 import subprocess
 import sys
 import tarfile
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -214,8 +216,9 @@ def _prepared_tree(tarball: Path, scratch: Path) -> Path:
     for source in list((src / "MOLECULE").glob("*.[ch]*")) + list(PACKAGE_DIR.glob("*.[ch]*")):
         shutil.copy2(source, src / source.name)
     shutil.copy2(MAKEFILE, src / "MAKE" / MAKEFILE.name)
+    # one word: restart files parse the version as "Version NAME MAJOR.MINOR..."
     (src / "version_liggghts_branch.txt").write_text(
-        f"LIGGGHTS-PUBLIC+failcast-BONDGRAN (project {project_commit()}, build {build_key()})\n")
+        f"LIGGGHTS-PUBLIC+failcast-BONDGRAN-project-{project_commit()}-build-{build_key()}\n")
     return tree
 
 
@@ -250,8 +253,13 @@ def build(jobs: int | None = None, force: bool = False) -> Path:
     with tempfile.TemporaryDirectory(dir=CACHE_DIR, prefix="fresh-") as scratch:
         _sync_tree(_prepared_tree(tarball, Path(scratch)), work)
     src = work / "src"
+    started = time.perf_counter()
     _run(["make", f"-j{jobs or os.cpu_count() or 1}", "failcast"], log, cwd=src)
+    seconds = time.perf_counter() - started
     target.parent.mkdir(parents=True, exist_ok=True)
+    record = {"compile_seconds": round(seconds, 1), "jobs": jobs or os.cpu_count(),
+              "project_commit": project_commit(), "key": build_key()}
+    (target.parent / "build.json").write_text(json.dumps(record, indent=2) + "\n")
     staged = target.with_suffix(".partial")
     shutil.copy2(src / "lmp_failcast", staged)
     staged.replace(target)  # atomic: a half-copied binary never has the final name
