@@ -7,8 +7,9 @@ import pytest
 
 from failcast import packing
 from failcast.engine import EngineError, run_deck
-from failcast.simulation import Loading, MicroParameters, Sample, run_compression
+from failcast.simulation import Loading, run_compression
 from lammps_io import read_dump_frames, read_thermo
+from small_rock import SMALL_CYLINDER, SMALL_ROCK
 
 pytestmark = pytest.mark.engine
 
@@ -128,11 +129,6 @@ run 2000
     b = read_dump_frames(tmp_path / "resumed.dump")[2100]
     scale = a.abs().max()
     assert (np.abs(a - b) / scale).to_numpy().max() < 1e-9
-
-
-SMALL_CYLINDER = Sample(radius=2.5e-3, height=10e-3, r_min=0.3e-3, r_max=0.6e-3,
-                        density=2500.0, seed=11)
-SMALL_ROCK = MicroParameters(E_b=20e9, nu_b=0.25, c_b=40e6, tan_phi_b=1.0)
 
 
 @pytest.fixture(scope="module")

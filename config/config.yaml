@@ -1,0 +1,98 @@
+# The experiment: Klejment's four numerical sandstones, in SI units.
+# Threads, resources and cluster settings live in profiles/, not here.
+# Every key is described (with its default) in workflow/schemas/config.schema.yaml.
+
+rocks:
+  rock1:
+    name: "Sandstone 1, Brenna (Godula sandstone)"
+    geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 2.0e-3, density: 2429.0}
+    micro: {E_b: 5.8e+9, nu_b: 0.25, c_b: 15.0e+6, tan_phi_b: 1.0}
+    laboratory:
+      youngs_modulus: [20.2e+9, 21.8e+9]
+      ucs: [99.0e+6, 107.0e+6]
+      poisson_ratio: [0.21, 0.25]
+      critical_strain: [0.0052, 0.0052]
+      density: [2391.0, 2444.0]
+    paper:
+      particles: 1643
+      time_step: 1.17068e-8
+      computational_time: 225.0
+      E_b: [5.79e+9, 5.81e+9]
+      c_b: [14.9e+6, 15.1e+6]
+      youngs_modulus: [20.94e+9, 21.14e+9]
+      ucs: [97.44e+6, 103.13e+6]
+      poisson_ratio: [0.21, 0.22]
+      critical_strain: [0.0048, 0.0053]
+  rock2:
+    name: "Sandstone 2, Mucharz (Krosno sandstone)"
+    geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 0.5e-3, density: 2655.0}
+    micro: {E_b: 64.57e+9, nu_b: 0.25, c_b: 300.0e+6, tan_phi_b: 1.0}
+    laboratory:
+      youngs_modulus: [26.6e+9, 31.8e+9]
+      ucs: [138.0e+6, 153.0e+6]
+      poisson_ratio: [0.18, 0.23]
+      critical_strain: [0.0049, 0.0049]
+      density: [2627.0, 2668.0]
+    paper:
+      particles: 5037
+      time_step: 7.33645e-9
+      computational_time: 619.0
+      E_b: [64.56e+9, 64.58e+9]
+      c_b: [299.9e+6, 300.1e+6]
+      youngs_modulus: [28.90e+9, 29.09e+9]
+      ucs: [143.83e+6, 149.93e+6]
+      poisson_ratio: [0.26, 0.26]
+      critical_strain: [0.0052, 0.0054]
+  rock3:
+    name: "Sandstone 3, Radkow (joint sandstone)"
+    geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 1.0e-3, density: 2142.0}
+    micro: {E_b: 12.571e+9, nu_b: 0.25, c_b: 19.95e+6, tan_phi_b: 1.0}
+    laboratory:
+      youngs_modulus: [22.5e+9, 24.9e+9]
+      ucs: [55.0e+6, 60.0e+6]
+      poisson_ratio: [0.20, 0.29]
+      critical_strain: [0.0029, 0.0029]
+      density: [2119.0, 2172.0]
+    paper:
+      particles: 2636
+      time_step: 1.05604e-8
+      computational_time: 180.0
+      E_b: [12.561e+9, 12.581e+9]
+      c_b: [19.9e+6, 20.01e+6]
+      youngs_modulus: [23.46e+9, 23.58e+9]
+      ucs: [56.93e+6, 59.10e+6]
+      poisson_ratio: [0.16, 0.16]
+      critical_strain: [0.0025, 0.0026]
+  rock4:
+    name: "Sandstone 4, Tumlin (Bunter sandstone)"
+    geometry: {radius: 3.0e-3, height: 12.0e-3, r_min: 0.125e-3, r_max: 0.5e-3, density: 2448.0}
+    micro: {E_b: 15.2e+9, nu_b: 0.25, c_b: 58.0e+6, tan_phi_b: 1.0}
+    laboratory:
+      youngs_modulus: [26.2e+9, 29.4e+9]
+      ucs: [115.0e+6, 128.0e+6]
+      poisson_ratio: [0.22, 0.28]
+      critical_strain: [0.0051, 0.0051]
+      density: [2355.0, 2480.0]
+    paper:
+      particles: 4394
+      time_step: 5.13344e-9
+      computational_time: 698.0
+      E_b: [15.19e+9, 15.21e+9]
+      c_b: [57.9e+6, 58.1e+6]
+      youngs_modulus: [27.05e+9, 27.28e+9]
+      ucs: [118.78e+6, 123.86e+6]
+      poisson_ratio: [0.17, 0.19]
+      critical_strain: [0.0044, 0.0050]
+
+sample:
+  seed: 1
+  gap_tolerance: 0.05
+
+loading:
+  platen_speed: 0.1
+  ramp_steps: 2000
+  dt_fraction: 0.2
+  dt_safety: 0.5
+  checkpoint_every: 1000
+  stop_fraction: 0.6
+  bond_damping: 0.05

@@ -1,0 +1,156 @@
+"""One compression run end to end: schema, the scaling laws calibration rests on,
+quasi-static loading, determinism, the failure-time definition and bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from failcast import config as configuration
+from failcast.cli import main as rock_cli
+from failcast.engine import EngineError
+from failcast.macro import MacroError, failure_index, macro_properties
+from failcast.simulation import (CHECKPOINT_COLUMNS, FEATURES, Loading, MicroParameters, Sample,
+                                 run_compression)
+from small_rock import SMALL_CYLINDER, SMALL_ROCK
+
+
+def compress(folder, micro=SMALL_ROCK, **loading):
+    return run_compression(folder, SMALL_CYLINDER, micro, Loading(**loading), timeout=600)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory, liggghts):
+    return compress(tmp_path_factory.mktemp("reference"))
+
+
+@pytest.mark.engine
+def test_run_writes_its_table_and_summary(reference):
+    folder = reference.folder
+    table = pd.read_parquet(folder / "checkpoints.parquet")
+    assert list(table.columns) == CHECKPOINT_COLUMNS + ["time_to_failure"]
+    assert (np.diff(table.step) == 1000).all()
+    assert np.isfinite(table[FEATURES].to_numpy()).all()
+    assert (np.diff(table.bonds) >= 0).all() and table.bonds.iloc[-1] > 0
+    summary = json.loads((folder / "macro.json").read_text())
+    for key in ("youngs_modulus", "ucs", "poisson_ratio", "critical_strain", "failure_time",
+                "particles", "bonds", "time_step", "wall_time"):
+        assert np.isfinite(summary[key])
+    assert 0.0 < summary["poisson_ratio"] < 0.5
+    # the time step is the stated fraction of the engine's critical step
+    assert summary["loading"]["dt_fraction"] == 0.2
+    assert not list(folder.glob(".*partial"))
+
+
+@pytest.mark.engine
+def test_youngs_modulus_scales_linearly_with_bond_modulus(reference, tmp_path):
+    doubled = compress(tmp_path, dataclasses.replace(SMALL_ROCK, E_b=2 * SMALL_ROCK.E_b))
+    ratio = doubled.summary["youngs_modulus"] / reference.summary["youngs_modulus"]
+    assert ratio == pytest.approx(2.0, rel=0.05)
+
+
+@pytest.mark.engine
+def test_strength_grows_with_cohesion_while_stiffness_barely_moves(reference, tmp_path):
+    stronger = compress(tmp_path, dataclasses.replace(SMALL_ROCK, c_b=1.5 * SMALL_ROCK.c_b))
+    assert stronger.summary["ucs"] > 1.2 * reference.summary["ucs"]
+    assert stronger.summary["youngs_modulus"] == pytest.approx(
+        reference.summary["youngs_modulus"], rel=0.05)
+
+
+@pytest.mark.engine
+def test_loading_is_quasi_static(reference, tmp_path):
+    slower = compress(tmp_path, platen_speed=0.5 * Loading().platen_speed)
+    assert slower.summary["ucs"] == pytest.approx(reference.summary["ucs"], rel=0.03)
+
+
+@pytest.mark.engine
+def test_same_seeds_give_the_same_run(reference, tmp_path):
+    again = compress(tmp_path)
+    pd.testing.assert_frame_equal(again.checkpoints, reference.checkpoints)
+
+
+@pytest.mark.engine
+def test_time_step_above_critical_is_refused_with_the_log_named(tmp_path, liggghts):
+    with pytest.raises(EngineError, match="critical time step") as failure:
+        compress(tmp_path, dt_fraction=0.8)
+    assert str(tmp_path / "in.compression.log") in str(failure.value)
+    assert not (tmp_path / "macro.json").exists()
+
+
+def test_bad_micro_parameters_are_named():
+    with pytest.raises(ValueError, match="E_b"):
+        MicroParameters(E_b=-1e9, nu_b=0.25, c_b=1e6, tan_phi_b=1.0)
+    with pytest.raises(ValueError, match="nu_b"):
+        MicroParameters(E_b=1e9, nu_b=0.7, c_b=1e6, tan_phi_b=1.0)
+
+
+def test_inverted_radius_range_is_named(tmp_path):
+    bad = dataclasses.replace(SMALL_CYLINDER, r_min=0.7e-3)
+    with pytest.raises(ValueError, match="inverted"):
+        run_compression(tmp_path, bad, SMALL_ROCK, Loading())
+
+
+def synthetic_checkpoints(burst_at, peak_at, n=20):
+    step = np.arange(1, n + 1) * 1000
+    stress = np.where(np.arange(n) <= peak_at, np.arange(n) * 1e6, (2 * peak_at - np.arange(n)) * 1e6)
+    broken = np.cumsum(np.where(np.arange(n) == burst_at, 50, 1))
+    strain = np.arange(n) * 1e-4
+    return pd.DataFrame({"step": step, "time": step * 1e-8, "strain": strain, "stress": stress,
+                         "lateral_strain": 0.2 * strain, "broken_bonds": broken})
+
+
+def test_failure_is_the_largest_breaking_burst_at_or_after_the_peak():
+    table = synthetic_checkpoints(burst_at=12, peak_at=10)
+    assert failure_index(table) == 12
+    macro = macro_properties(table)
+    assert macro.failure_step == 13000 and macro.peak_step == 11000
+    assert macro.youngs_modulus == pytest.approx(1e10)
+    assert macro.poisson_ratio == pytest.approx(0.2)
+    # a burst before the peak is damage, not the main crack
+    assert failure_index(synthetic_checkpoints(burst_at=4, peak_at=10)) >= 10
+
+
+def test_a_run_that_never_fails_is_reported():
+    table = synthetic_checkpoints(burst_at=5, peak_at=25)
+    with pytest.raises(MacroError, match="never dropped"):
+        macro_properties(table)
+
+
+def test_config_errors_name_the_key(tmp_path):
+    config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
+    config["loading"]["platen_sped"] = 0.1
+    with pytest.raises(configuration.ConfigError, match="platen_sped"):
+        configuration.validate(config)
+    config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
+    config["rocks"]["rock1"]["micro"]["E_b"] = -5.0
+    with pytest.raises(configuration.ConfigError, match="E_b"):
+        configuration.validate(config)
+    config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
+    config["rocks"]["rock2"]["geometry"]["r_min"] = 1e-3
+    with pytest.raises(configuration.ConfigError, match="rock2.*inverted"):
+        configuration.validate(config)
+
+
+@pytest.mark.engine
+def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
+    config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
+    config["rocks"] = {"tiny": {
+        "name": "test rock", "micro": dataclasses.asdict(SMALL_ROCK) | {"damping": None},
+        "geometry": {k: getattr(SMALL_CYLINDER, k) for k in ("radius", "height", "r_min",
+                                                             "r_max", "density")},
+        "laboratory": {}}}
+    del config["rocks"]["tiny"]["micro"]["damping"]
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    assert rock_cli(["tiny", "--config", str(path), "--out", str(tmp_path / "run"),
+                     "--c_b", "50e6"]) == 0
+    printed = capsys.readouterr().out
+    assert "ucs" in printed and (tmp_path / "run" / "checkpoints.parquet").exists()
+    summary = json.loads((tmp_path / "run" / "macro.json").read_text())
+    assert summary["micro"]["c_b"] == 50e6
+    assert rock_cli(["nope", "--config", str(path), "--out", str(tmp_path / "x")]) == 1

@@ -1,0 +1,97 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: failcast experiment configuration
+description: The study's rocks, how samples are built and loaded. SI units throughout.
+type: object
+additionalProperties: false
+required: [rocks]
+
+definitions:
+  range:
+    description: A closed interval [low, high].
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+  geometry:
+    type: object
+    additionalProperties: false
+    required: [radius, height, r_min, r_max, density]
+    properties:
+      radius: {type: number, exclusiveMinimum: 0, description: "cylinder radius (m)"}
+      height: {type: number, exclusiveMinimum: 0, description: "cylinder height (m)"}
+      r_min: {type: number, exclusiveMinimum: 0, description: "smallest particle radius (m)"}
+      r_max: {type: number, exclusiveMinimum: 0, description: "largest particle radius (m)"}
+      density: {type: number, exclusiveMinimum: 0, description: "particle density (kg/m^3)"}
+  micro:
+    type: object
+    additionalProperties: false
+    required: [E_b, nu_b, c_b, tan_phi_b]
+    properties:
+      E_b: {type: number, exclusiveMinimum: 0, description: "bond Young's modulus (Pa)"}
+      nu_b: {type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5, description: "bond Poisson's ratio"}
+      c_b: {type: number, exclusiveMinimum: 0, description: "bond cohesion (Pa)"}
+      tan_phi_b: {type: number, exclusiveMinimum: 0, description: "tangent of the bond's internal friction angle"}
+      radius_multiplier: {type: number, exclusiveMinimum: 0, default: 1.0, description: "bond radius / mean particle radius"}
+  properties_ranges:
+    type: object
+    additionalProperties: false
+    properties:
+      youngs_modulus: {$ref: "#/definitions/range", description: "E (Pa)"}
+      ucs: {$ref: "#/definitions/range", description: "unconfined compressive strength (Pa)"}
+      poisson_ratio: {$ref: "#/definitions/range"}
+      critical_strain: {$ref: "#/definitions/range", description: "axial strain at the peak"}
+      density: {$ref: "#/definitions/range", description: "kg/m^3"}
+  rock:
+    type: object
+    additionalProperties: false
+    required: [name, geometry, micro, laboratory]
+    properties:
+      name: {type: string, description: "the sandstone's name"}
+      geometry: {$ref: "#/definitions/geometry"}
+      micro: {$ref: "#/definitions/micro", description: "bond micro-parameters (the paper's, or calibrated)"}
+      laboratory: {$ref: "#/definitions/properties_ranges", description: "laboratory macro-properties (paper Tables 1-4)"}
+      paper:
+        description: "what the paper reports for its numerical rock, for side-by-side tables"
+        type: object
+        additionalProperties: false
+        properties:
+          particles: {type: integer}
+          time_step: {type: number, description: "the paper's time step converted to seconds"}
+          computational_time: {type: number, description: "the paper's wall time per run (s)"}
+          E_b: {$ref: "#/definitions/range"}
+          c_b: {$ref: "#/definitions/range"}
+          youngs_modulus: {$ref: "#/definitions/range"}
+          ucs: {$ref: "#/definitions/range"}
+          poisson_ratio: {$ref: "#/definitions/range"}
+          critical_strain: {$ref: "#/definitions/range"}
+
+properties:
+  rocks:
+    description: "the numerical sandstones, by identifier"
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/definitions/rock"}
+  sample:
+    description: "how samples are packed and bonded"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seed: {type: integer, minimum: 0, default: 1, description: "packing seed of a rock's reference sample"}
+      gap_tolerance: {type: number, minimum: 0, default: 0.05, description: "bond partners: surface gap <= tolerance x smaller radius"}
+  loading:
+    description: "how samples are compressed and recorded"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      platen_speed: {type: number, exclusiveMinimum: 0, default: 0.1, description: "speed of each platen (m/s); the paper's 0.2 mm/ms stroke rate"}
+      ramp_steps: {type: integer, minimum: 1, default: 2000, description: "steps over which the platen speed ramps up from zero"}
+      dt_fraction: {type: number, exclusiveMinimum: 0, default: 0.2, description: "time step / engine's critical time step"}
+      dt_safety: {type: number, exclusiveMinimum: 0, default: 0.5, description: "the engine refuses dt above this fraction of critical"}
+      checkpoint_every: {type: integer, minimum: 1, default: 1000, description: "steps between checkpoint rows"}
+      stop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "stop once the stress falls below this fraction of its peak"}
+      max_steps: {type: integer, minimum: 1, default: 400000, description: "hard cap on a run's steps"}
+      bond_damping: {type: number, minimum: 0, default: 0.05, description: "bond damping, fraction of critical"}
+      friction: {type: number, minimum: 0, default: 0.6, description: "Coulomb friction of unbonded contacts and platens"}
+      platen_stiffness: {type: number, exclusiveMinimum: 0, default: 10.0, description: "platen contact spring / an r_max bond's normal spring"}
