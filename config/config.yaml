@@ -7,6 +7,7 @@ rocks:
     name: "Sandstone 1, Brenna (Godula sandstone)"
     geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 2.0e-3, density: 2429.0}
     micro: {E_b: 5.8e+9, nu_b: 0.25, c_b: 15.0e+6, tan_phi_b: 1.0}
+    significant_change: {c_b: 1.3}     # test12: UCS clearly higher
     laboratory:
       youngs_modulus: [20.2e+9, 21.8e+9]
       ucs: [99.0e+6, 107.0e+6]
@@ -27,6 +28,7 @@ rocks:
     name: "Sandstone 2, Mucharz (Krosno sandstone)"
     geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 0.5e-3, density: 2655.0}
     micro: {E_b: 64.57e+9, nu_b: 0.25, c_b: 300.0e+6, tan_phi_b: 1.0}
+    significant_change: {E_b: 0.75}    # test22: E clearly lower
     laboratory:
       youngs_modulus: [26.6e+9, 31.8e+9]
       ucs: [138.0e+6, 153.0e+6]
@@ -47,6 +49,7 @@ rocks:
     name: "Sandstone 3, Radkow (joint sandstone)"
     geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 1.0e-3, density: 2142.0}
     micro: {E_b: 12.571e+9, nu_b: 0.25, c_b: 19.95e+6, tan_phi_b: 1.0}
+    significant_change: {c_b: 0.75}    # test32: UCS clearly lower
     laboratory:
       youngs_modulus: [22.5e+9, 24.9e+9]
       ucs: [55.0e+6, 60.0e+6]
@@ -67,6 +70,7 @@ rocks:
     name: "Sandstone 4, Tumlin (Bunter sandstone)"
     geometry: {radius: 3.0e-3, height: 12.0e-3, r_min: 0.125e-3, r_max: 0.5e-3, density: 2448.0}
     micro: {E_b: 15.2e+9, nu_b: 0.25, c_b: 58.0e+6, tan_phi_b: 1.0}
+    significant_change: {E_b: 1.3}     # test42: E clearly higher
     laboratory:
       youngs_modulus: [26.2e+9, 29.4e+9]
       ucs: [115.0e+6, 128.0e+6]
@@ -83,6 +87,11 @@ rocks:
       ucs: [118.78e+6, 123.86e+6]
       poisson_ratio: [0.17, 0.19]
       critical_strain: [0.0044, 0.0050]
+
+study:
+  training_runs: 10
+  spread: {E_b: 0.01, c_b: 0.02}   # relative half-widths of the training draws
+  seed: 2024
 
 sample:
   seed: 1

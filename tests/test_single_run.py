@@ -143,7 +143,7 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
         "name": "test rock", "micro": dataclasses.asdict(SMALL_ROCK) | {"damping": None},
         "geometry": {k: getattr(SMALL_CYLINDER, k) for k in ("radius", "height", "r_min",
                                                              "r_max", "density")},
-        "laboratory": {}}}
+        "significant_change": {"c_b": 1.3}, "laboratory": {}}}
     del config["rocks"]["tiny"]["micro"]["damping"]
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))

@@ -401,9 +401,9 @@ void BondGranBrittle::compute(int eflag, int vflag)
       for (int c = 0; c < NHISTORY; c++) hist[c] = 0.0;
       hist[STATE] = BROKEN;
       hist[BROKEN_AT] = (double) update->ntimestep;
-      // a negative type takes the bond out of the bond list at the next
-      // build, so its atoms may drift apart beyond the ghost cut-off
-      atom->bond_type[i1][bondlist[n][3]] = -type;
+      // type 0 takes the bond out of the bond list at the next build (so its
+      // atoms may drift apart beyond the ghost cut-off) and out of write_data
+      atom->bond_type[i1][bondlist[n][3]] = 0;
       // count each bond once: a bond across processors is listed on both
       if (i2 < nlocal || i1 == a) nbroken_local++;
     } else {

@@ -57,24 +57,35 @@ def write_data_file(path: Path, spheres: BondedSpheres, title: str = "bonded sph
     write_atomically(path, "\n".join(lines) + "\n")
 
 
+def _is_number(word: str) -> bool:
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
+
+
 def read_data_file(path: Path) -> BondedSpheres:
-    """Parse a file written by :func:`write_data_file` (used to check round trips)."""
+    """Parse a data file of :func:`write_data_file` or LIGGGHTS' write_data
+    (which adds velocities, image flags and a Bond Coeffs section)."""
     sections: dict[str, list[list[str]]] = {}
     header: list[list[str]] = []
     current = header
     for raw in Path(path).read_text().splitlines()[1:]:
-        words = raw.split()
+        words = raw.split("#")[0].split()
         if not words:
             continue
-        if len(words) == 1 and words[0] in ("Atoms", "Bonds"):
-            current = sections.setdefault(words[0], [])
+        if not _is_number(words[0]):  # a section title such as "Atoms" or "Bond Coeffs"
+            current = sections.setdefault(" ".join(words), [])
         else:
             current.append(words)
     box = tuple((float(w[0]), float(w[1])) for w in header if len(w) == 4 and w[2].endswith("lo"))
-    atoms = np.array(sorted(sections["Atoms"], key=lambda w: int(w[0])), dtype=float)
+    atoms = np.array(sorted((w[:8] for w in sections["Atoms"]), key=lambda w: int(w[0])),
+                     dtype=float)
     bonds = np.array([[int(w[2]) - 1, int(w[3]) - 1] for w in sections.get("Bonds", [])],
                      dtype=int).reshape(-1, 2)
-    densities = np.unique(atoms[:, 6])
-    if len(densities) != 1:
-        raise ValueError(f"{path}: expected one density, found {densities}")
-    return BondedSpheres(atoms[:, 2:5], atoms[:, 5] / 2, float(densities[0]), bonds, box)
+    # write_data recomputes density from mass and volume: equal up to rounding
+    density = float(np.median(atoms[:, 6]))
+    if np.abs(atoms[:, 6] - density).max() > 1e-9 * density:
+        raise ValueError(f"{path}: expected one density, found {np.unique(atoms[:, 6])}")
+    return BondedSpheres(atoms[:, 2:5], atoms[:, 5] / 2, density, bonds, box)

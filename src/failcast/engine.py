@@ -266,6 +266,16 @@ def build(jobs: int | None = None, force: bool = False) -> Path:
     return target
 
 
+def version(binary: Path) -> str:
+    """The binary's version line (it names the project commit it was built from)."""
+    result = subprocess.run(["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"],
+                            input="", capture_output=True, text=True, errors="replace")
+    for line in result.stdout.splitlines():
+        if line.startswith("LIGGGHTS ("):
+            return line.strip()
+    raise EngineError(f"{binary} printed no version line")
+
+
 def _first_error_line(text: str) -> str | None:
     for line in text.splitlines():
         if line.startswith("ERROR"):
@@ -273,12 +283,15 @@ def _first_error_line(text: str) -> str | None:
     return None
 
 
-def run_deck(deck: Path, *, ranks: int = 1, variables: dict[str, object] | None = None,
-             binary: Path | None = None, timeout: float | None = None) -> Path:
+def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
+             variables: dict[str, object] | None = None, binary: Path | None = None,
+             timeout: float | None = None) -> Path:
     """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
 
-    ``variables`` become ``-var NAME VALUE``.  A failing run raises
-    EngineError naming the log and the engine's first ERROR line.
+    More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
+    ``srun`` on a cluster).  ``variables`` become ``-var NAME VALUE``.  A
+    failing run raises EngineError naming the log and the engine's first
+    ERROR line.
     """
     binary = binary or binary_path()
     if not binary.exists():
@@ -291,7 +304,10 @@ def run_deck(deck: Path, *, ranks: int = 1, variables: dict[str, object] | None 
     for name, value in (variables or {}).items():
         command += ["-var", name, str(value)]
     if ranks > 1:
-        command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + command
+        start = launcher.split()
+        if Path(start[0]).name == "mpirun":  # Open MPI: runs as root here, may share cores
+            start += ["--allow-run-as-root", "--oversubscribe"]
+        command = start + ["-n", str(ranks)] + command
     try:
         result = subprocess.run(command, cwd=deck.parent, capture_output=True, text=True,
                                 errors="replace", timeout=timeout)

@@ -133,8 +133,8 @@ def _check_finite(df: pd.DataFrame, columns: Iterable[str]) -> None:
         if bad.any():
             where = ""
             if "run" in df.columns:
-                runs = sorted(df["run"].to_numpy()[bad].astype(str).tolist())
-                where = f" (runs: {', '.join(sorted(set(runs))[:5])})"
+                runs = sorted(set(df["run"].to_numpy()[bad].astype(str)))
+                where = f" (runs: {', '.join(runs[:5])}{', ...' if len(runs) > 5 else ''})"
             raise ValueError(f"column {column!r} has {int(bad.sum())} NaN/inf value(s){where}")
 
 
@@ -150,7 +150,8 @@ def _check_protocol(protocol: str) -> None:
 
 def _learning_frame(df: pd.DataFrame, target: str) -> pd.DataFrame:
     _check_target(target)
-    _check_columns(df, ["run", *FEATURES], "feature")
+    _check_columns(df, ["run"], "run")
+    _check_columns(df, FEATURES, "feature")
     if target not in df.columns:
         raise ValueError(f"missing target column: {target} (add it with add_targets)")
     _check_finite(df, [*FEATURES, target])
@@ -174,7 +175,7 @@ def _with_targets(df: pd.DataFrame, targets: Iterable[str]) -> pd.DataFrame:
 def holdout_split(df: pd.DataFrame, protocol: str, settings: LearningSettings) -> tuple[np.ndarray, np.ndarray]:
     """Positions (into ``df``) of the training part and of the hold-out."""
     _check_protocol(protocol)
-    _check_columns(df, ["run"], "group")
+    _check_columns(df, ["run"], "run")
     positions = np.arange(len(df))
     if protocol == "random":
         if len(df) < settings.folds + 1:
@@ -208,7 +209,7 @@ def cv_folds(train_df: pd.DataFrame, protocol: str, settings: LearningSettings) 
             raise ValueError(f"{len(train_df)} training rows are too few for {settings.folds} folds")
         splitter = KFold(n_splits=settings.folds, shuffle=True, random_state=settings.seed)
         return [(fit, val) for fit, val in splitter.split(positions)]
-    _check_columns(train_df, ["run"], "group")
+    _check_columns(train_df, ["run"], "run")
     runs = train_df["run"].astype(str).to_numpy()
     n_runs = len(np.unique(runs))
     if n_runs < settings.folds:
@@ -269,7 +270,7 @@ def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
 def metrics_table(models) -> pd.DataFrame:
     """One row per (target, protocol): CV mean and std of R², MAE, MSE and the hold-out values."""
     rows = []
-    for model in _ordered(_flatten(models)):
+    for model in model_list(models):
         row = {"target": model.target, "protocol": model.protocol}
         for name, (mean, std) in model.cv_metrics.items():
             row[f"cv_{name}_mean"], row[f"cv_{name}_std"] = mean, std
@@ -298,9 +299,11 @@ def _flatten(models) -> list:
     return flat
 
 
-def _ordered(models: list) -> list:
+def model_list(models) -> list:
+    """The TrainedModels in ``models`` (a model, a collection, or nested mappings of them),
+    ordered by target then protocol."""
     targets, protocols = list(TARGETS), list(PROTOCOLS)
-    return sorted(models, key=lambda m: (targets.index(m.target), protocols.index(m.protocol)))
+    return sorted(_flatten(models), key=lambda m: (targets.index(m.target), protocols.index(m.protocol)))
 
 
 def add_predictions(models, df: pd.DataFrame, protocol: str = "random") -> pd.DataFrame:
@@ -334,12 +337,15 @@ def verify(models, verification_df: pd.DataFrame) -> pd.DataFrame:
     ``models``: a mapping target -> {protocol -> TrainedModel} or any
     collection of TrainedModels.  Target columns are added when missing.
     """
-    models = _ordered(_flatten(models))
+    models = model_list(models)
     if not models:
         raise ValueError("no trained model given")
-    _check_columns(verification_df, ["run", *FEATURES], "feature")
+    _check_columns(verification_df, ["run"], "run")
+    _check_columns(verification_df, FEATURES, "feature")
     _check_finite(verification_df, FEATURES)
-    df = _with_targets(verification_df, {m.target for m in models})
+    targets = _ordered_targets({m.target for m in models})
+    df = _with_targets(verification_df, targets)
+    _check_finite(df, targets)
     rows = []
     for model in models:
         predicted = model.predict(df)
@@ -403,12 +409,20 @@ def save_model(model: TrainedModel, path) -> Path:
     os.close(handle)
     try:
         joblib.dump(model, staged, compress=3)
+        _readable(staged)
         os.replace(staged, path)
     except BaseException:
         if os.path.exists(staged):
             os.unlink(staged)
         raise
     return path
+
+
+def _readable(path: str) -> None:
+    """Give a staged file the mode a plain ``open`` would (mkstemp makes it 0600)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
 
 
 def load_model(path) -> TrainedModel:
@@ -419,5 +433,5 @@ def load_model(path) -> TrainedModel:
 
 
 __all__ = ["FEATURES", "TARGETS", "PROTOCOLS", "METRICS", "Target", "LearningSettings", "TrainedModel",
-           "add_targets", "holdout_split", "cv_folds", "train_and_score", "metrics_table",
+           "add_targets", "model_list", "holdout_split", "cv_folds", "train_and_score", "metrics_table",
            "add_predictions", "verify", "shap_values", "shap_importance", "save_model", "load_model"]

@@ -90,7 +90,7 @@ class Loading:
     platen_stiffness: float = 10.0  # platen contact spring / stiffest bond's normal spring
     restitution: float = 0.5
     bending_factor: float = 0.5
-    particle_dumps: bool = False  # per-particle views before loading and after failure
+    particle_dumps: bool = False  # final.data (particles, intact bonds) for the sample views
 
     def __post_init__(self):
         if not 0 < self.dt_fraction:
@@ -149,8 +149,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "checkpoint_every": loading.checkpoint_every, "dt_fraction": loading.dt_fraction,
         "platen_speed": loading.platen_speed, "ramp_steps": loading.ramp_steps,
         "checkpoint_file": "checkpoints.txt",
-        "dump_initial": _dump_commands("initial", loading.particle_dumps),
-        "dump_final": _dump_commands("final", loading.particle_dumps),
+        "final_state": _final_state_commands(loading.particle_dumps),
         "stop_fraction": loading.stop_fraction, "min_stop_strain": loading.min_stop_strain,
         "max_steps": loading.max_steps,
     }
@@ -159,12 +158,10 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
     return deck
 
 
-def _dump_commands(name: str, wanted: bool) -> str:
-    """A per-particle dump of the current state, only where a figure needs it."""
-    if not wanted:
-        return "# no per-particle dump"
-    return (f"dump {name} all custom 1 {name}.particles id x y z radius vx vy vz\n"
-            f"run 0\nundump {name}")
+def _final_state_commands(wanted: bool) -> str:
+    """After failure: a data file of the particles and the bonds still intact
+    (broken bonds have type 0, which write_data leaves out)."""
+    return "write_data final.data" if wanted else "# no final-state data file"
 
 
 def read_checkpoints(path: Path) -> pd.DataFrame:
@@ -175,7 +172,9 @@ def read_checkpoints(path: Path) -> pd.DataFrame:
 
 
 def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
-                    *, ranks: int = 1, timeout: float | None = None) -> RunResult:
+                    *, ranks: int = 1, launcher: str = "mpirun", timeout: float | None = None,
+                    labels: dict | None = None) -> RunResult:
+    """Run one compression in ``folder``; ``labels`` (run id, rock ...) go into macro.json."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     for finished in ("checkpoints.parquet", "macro.json"):
@@ -184,13 +183,13 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     deck = render_compression_deck(folder, sample, stats, micro, loading)
     (folder / "checkpoints.txt").unlink(missing_ok=True)
     started = time.perf_counter()
-    log = engine.run_deck(deck, ranks=ranks, timeout=timeout)
+    log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout)
     wall_time = time.perf_counter() - started
     checkpoints = read_checkpoints(folder / "checkpoints.txt")
     macro = macro_properties(checkpoints)
     checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
     summary = {
-        **macro.as_dict(), **stats,
+        **(labels or {}), **macro.as_dict(), **stats,
         "time_step": _logged_time_step(log), "steps": int(checkpoints.step.iloc[-1]),
         "wall_time": wall_time, "ranks": ranks,
         "sample": asdict(sample), "micro": asdict(micro), "loading": asdict(loading),

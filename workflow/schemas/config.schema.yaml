@@ -44,11 +44,22 @@ definitions:
   rock:
     type: object
     additionalProperties: false
-    required: [name, geometry, micro, laboratory]
+    required: [name, geometry, micro, significant_change, laboratory]
     properties:
       name: {type: string, description: "the sandstone's name"}
       geometry: {$ref: "#/definitions/geometry"}
       micro: {$ref: "#/definitions/micro", description: "bond micro-parameters (the paper's, or calibrated)"}
+      significant_change:
+        description: "verification run test<R>2: micro-parameters multiplied by these factors"
+        type: object
+        minProperties: 1
+        additionalProperties: false
+        properties:
+          E_b: {type: number, exclusiveMinimum: 0}
+          nu_b: {type: number, exclusiveMinimum: 0}
+          c_b: {type: number, exclusiveMinimum: 0}
+          tan_phi_b: {type: number, exclusiveMinimum: 0}
+          radius_multiplier: {type: number, exclusiveMinimum: 0}
       laboratory: {$ref: "#/definitions/properties_ranges", description: "laboratory macro-properties (paper Tables 1-4)"}
       paper:
         description: "what the paper reports for its numerical rock, for side-by-side tables"
@@ -71,6 +82,24 @@ properties:
     type: object
     minProperties: 1
     additionalProperties: {$ref: "#/definitions/rock"}
+  study:
+    description: "the training and verification runs"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      training_runs: {type: integer, minimum: 2, default: 10, description: "training runs per rock"}
+      spread:
+        description: "relative half-width of the uniform draw of each varied micro-parameter"
+        type: object
+        default: {E_b: 0.01, c_b: 0.02}
+        additionalProperties: false
+        properties:
+          E_b: {type: number, minimum: 0, maximum: 0.5}
+          nu_b: {type: number, minimum: 0, maximum: 0.5}
+          c_b: {type: number, minimum: 0, maximum: 0.5}
+          tan_phi_b: {type: number, minimum: 0, maximum: 0.5}
+      seed: {type: integer, minimum: 0, default: 2024, description: "seed of the parameter draws"}
   sample:
     description: "how samples are packed and bonded"
     type: object

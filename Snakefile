@@ -1,0 +1,24 @@
+# failcast: the whole study from config/config.yaml. Run: snakemake --cores 2
+from snakemake.utils import min_version
+
+min_version("8.10")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/engine.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/dataset.smk"
+include: "workflow/rules/learn.smk"
+include: "workflow/rules/outputs.smk"
+
+
+rule all:
+    input:
+        final_outputs(),
+    default_target: True
