@@ -105,3 +105,10 @@ loading:
   checkpoint_every: 1000
   stop_fraction: 0.6
   bond_damping: 0.05
+
+learning:
+  test_fraction: 0.2
+  folds: 5
+  grid: {n_estimators: [100, 300], max_depth: [null, 10, 20], min_samples_leaf: [1, 2, 4]}
+  seed: 0
+  shap_samples: 1000

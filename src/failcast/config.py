@@ -32,7 +32,10 @@ def validate(config: dict) -> dict:
         snakemake_validate(config, str(SCHEMA), set_default=True)
     except WorkflowError as error:
         raise ConfigError(str(error)) from None
+    override = config["sample"].get("geometry_override")
     for rock_id, rock in config["rocks"].items():
+        if override:
+            rock["geometry"] = {**rock["geometry"], **override}
         geometry = rock["geometry"]
         if geometry["r_min"] > geometry["r_max"]:
             raise ConfigError(f"rocks.{rock_id}.geometry: radius range inverted "

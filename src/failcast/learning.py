@@ -321,7 +321,7 @@ def add_predictions(models, df: pd.DataFrame, protocol: str = "random") -> pd.Da
             raise ValueError(f"two {protocol!r} models for target {model.target!r}")
         chosen[model.target] = model
     if not chosen:
-        raise ValueError(f"no {protocol!r} model among those given")
+        raise ValueError(f"no {protocol!r} model among those given (choose another with protocol=...)")
     _check_columns(df, FEATURES, "feature")
     _check_finite(df, FEATURES)
     return df.assign(**{f"predicted_{t}": chosen[t].predict(df) for t in _ordered_targets(chosen)})

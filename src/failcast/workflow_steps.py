@@ -44,3 +44,109 @@ def build_dataset(tables: list[str], output: str) -> None:
     staged = Path(output).with_name(f".{Path(output).name}.partial")
     dataset.to_parquet(staged, index=False)
     staged.replace(output)
+
+
+def _write_parquet(frame: pd.DataFrame, output: str) -> None:
+    staged = Path(output).with_name(f".{Path(output).name}.partial")
+    frame.to_parquet(staged, index=False)
+    staged.replace(output)
+
+
+def learning_settings(settings: dict, threads: int = 1) -> "learning.LearningSettings":
+    from failcast import learning
+
+    return learning.LearningSettings(**settings, n_jobs=threads)
+
+
+def train_model(dataset: str, target: str, protocol: str, settings: dict, threads: int,
+                output: str) -> None:
+    from failcast import learning
+
+    model = learning.train_and_score(learning.add_targets(pd.read_parquet(dataset)), target,
+                                     protocol, learning_settings(settings, threads))
+    learning.save_model(model, output)
+
+
+def explain_model(model_path: str, dataset: str, output: str) -> None:
+    import joblib
+
+    from failcast import learning
+
+    model = learning.load_model(model_path)
+    values, rows = learning.shap_values(model, pd.read_parquet(dataset))
+    staged = Path(output).with_name(f".{Path(output).name}.partial")
+    joblib.dump({"target": model.target, "values": values, "rows": rows}, staged)
+    staged.replace(output)
+
+
+def _load_models(paths: list[str]) -> dict:
+    from failcast import learning
+
+    models: dict = {}
+    for path in paths:
+        model = learning.load_model(path)
+        models.setdefault(model.target, {})[model.protocol] = model
+    return models
+
+
+def metrics_tables(model_paths: list[str], markdown: str, csv: str) -> None:
+    from failcast import learning, tables
+
+    table = learning.metrics_table(_load_models(model_paths))
+    tables.write_table(table, markdown, csv, "Test metrics: paper's random split vs split by run")
+
+
+def verify_models(model_paths: list[str], dataset: str, predictions: str, markdown: str,
+                  csv: str) -> None:
+    from failcast import learning, tables
+
+    models = _load_models(model_paths)
+    verification = pd.read_parquet(dataset)
+    _write_parquet(learning.add_predictions(models, verification), predictions)
+    tables.write_table(learning.verify(models, verification), markdown, csv,
+                       "Verification runs: models trained on the 40 training runs")
+
+
+def stress_strain(tables: list[str], output: str, title: str) -> None:
+    from failcast import figures
+
+    curves = {Path(t).parent.name: pd.read_parquet(t) for t in tables}
+    figures.stress_strain_figure(curves, output, title)
+
+
+def sample_figure(summary: str, output: str, title: str) -> None:
+    from failcast.views import sample_views
+
+    folder = Path(summary).parent
+    sample_views(folder / "sample.data", folder / "final.data", Path(output), title)
+
+
+def rock_table(summaries: list[str], rock: dict, markdown: str, csv: str) -> None:
+    from failcast import tables
+
+    loaded = [json.loads(Path(s).read_text()) for s in summaries]
+    tables.write_table(tables.rock_table(rock, loaded), markdown, csv, rock["name"])
+
+
+def learning_figures(model_paths: list[str], shap_paths: list[str], predictions: str,
+                     outputs: dict) -> None:
+    import joblib
+
+    from failcast import figures
+
+    models = _load_models(model_paths)
+    figures.predicted_vs_actual_figure(models, outputs["predicted"])
+    explained = {d["target"]: (d["values"], d["rows"]) for d in map(joblib.load, shap_paths)}
+    figures.shap_figure(explained, outputs["shap"])
+    predicted = pd.read_parquet(predictions)
+    figures.verification_figure(predicted, "axial_stress", outputs["verification_as"])
+    figures.verification_figure(predicted, "time_to_failure_ms", outputs["verification_ttf"])
+
+
+def paper_vs_failcast(metrics_csv: str, verification_csv: str, summaries: list[str],
+                      config: dict, markdown: str, csv: str) -> None:
+    from failcast import tables
+
+    table = tables.paper_vs_failcast(pd.read_csv(metrics_csv), pd.read_csv(verification_csv),
+                                     [json.loads(Path(s).read_text()) for s in summaries], config)
+    tables.write_table(table, markdown, csv, "The paper's numbers beside failcast's")

@@ -36,6 +36,10 @@ def rock_settings(wildcards):
     return {"geometry": rock["geometry"], "micro": rock["micro"]}
 
 
+def rock_config(wildcards):
+    return config["rocks"][wildcards.rock]
+
+
 def rock_outputs(rock):
     """Everything one rock contributes: `snakemake --cores 2 rock_rock1` re-runs it."""
     return run_outputs([r.run_id for r in RUNS.values() if r.rock == rock]) + [

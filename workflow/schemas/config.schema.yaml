@@ -108,6 +108,16 @@ properties:
     properties:
       seed: {type: integer, minimum: 0, default: 1, description: "packing seed of a rock's reference sample"}
       gap_tolerance: {type: number, minimum: 0, default: 0.05, description: "bond partners: surface gap <= tolerance x smaller radius"}
+      geometry_override:
+        description: "if given, every rock uses this cylinder and radius range (keeping its density): tiny samples for smoke tests"
+        type: object
+        additionalProperties: false
+        required: [radius, height, r_min, r_max]
+        properties:
+          radius: {type: number, exclusiveMinimum: 0}
+          height: {type: number, exclusiveMinimum: 0}
+          r_min: {type: number, exclusiveMinimum: 0}
+          r_max: {type: number, exclusiveMinimum: 0}
   loading:
     description: "how samples are compressed and recorded"
     type: object
@@ -124,3 +134,22 @@ properties:
       bond_damping: {type: number, minimum: 0, default: 0.05, description: "bond damping, fraction of critical"}
       friction: {type: number, minimum: 0, default: 0.6, description: "Coulomb friction of unbonded contacts and platens"}
       platen_stiffness: {type: number, exclusiveMinimum: 0, default: 10.0, description: "platen contact spring / an r_max bond's normal spring"}
+  learning:
+    description: "the Random Forests, their grid search and SHAP"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      test_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.2, description: "hold-out share (the paper's 80/20 split)"}
+      folds: {type: integer, minimum: 2, default: 5, description: "K of the K-fold cross validation"}
+      grid:
+        description: "GridSearchCV grid over the Random Forest's hyper-parameters"
+        type: object
+        additionalProperties: false
+        default: {n_estimators: [100, 300], max_depth: [null, 10, 20], min_samples_leaf: [1, 2, 4]}
+        properties:
+          n_estimators: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+          max_depth: {type: array, minItems: 1, items: {type: [integer, "null"], minimum: 1}}
+          min_samples_leaf: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      seed: {type: integer, minimum: 0, default: 0, description: "seed of splits and forests"}
+      shap_samples: {type: integer, minimum: 1, default: 1000, description: "checkpoints explained by SHAP"}

@@ -1,0 +1,17 @@
+# Smoke profile: the whole DAG on tiny samples in a few minutes (CI).
+# Merged over config/config.yaml by `--configfile config/smoke.yaml` (profiles/smoke);
+# each top-level section given here replaces the default one.
+sample:
+  seed: 1
+  gap_tolerance: 0.05
+  geometry_override: {radius: 1.5e-3, height: 6.0e-3, r_min: 0.3e-3, r_max: 0.6e-3}
+study:
+  training_runs: 4
+  spread: {E_b: 0.01, c_b: 0.02}
+  seed: 2024
+learning:
+  test_fraction: 0.2
+  folds: 3
+  grid: {n_estimators: [20], max_depth: [null, 8], min_samples_leaf: [1]}
+  seed: 0
+  shap_samples: 200

@@ -1,0 +1,123 @@
+"""Tables matching the paper's: per rock (Tables 1-4), and the paper's numbers beside ours."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from failcast.datafile import write_atomically
+
+# macro-property: (label, unit, scale from SI to the unit)
+MACRO = {
+    "youngs_modulus": ("E", "GPa", 1e-9),
+    "ucs": ("UCS", "MPa", 1e-6),
+    "poisson_ratio": ("Poisson's ratio", "-", 1.0),
+    "critical_strain": ("critical strain", "%", 100.0),
+}
+MICRO = {"E_b": ("E_b", "MPa", 1e-6), "nu_b": ("nu_b", "-", 1.0), "c_b": ("c_b", "MPa", 1e-6),
+         "tan_phi_b": ("tan phi_b", "-", 1.0)}
+
+
+def _span(values, scale: float, digits: int = 4) -> str:
+    values = np.asarray(values, dtype=float) * scale
+    low, high = values.min(), values.max()
+    if np.isclose(low, high, rtol=1e-9):
+        return f"{low:.{digits}g}"
+    return f"{low:.{digits}g} - {high:.{digits}g}"
+
+
+def _inside(values, bounds) -> str:
+    if bounds is None:
+        return ""
+    low, high = bounds
+    values = np.asarray(values, dtype=float)
+    # a single laboratory value ("~0.52 %") is given as [v, v]: allow 10 % around it
+    if low == high:
+        low, high = 0.9 * low, 1.1 * high
+    inside = (values >= low) & (values <= high)
+    return "all" if inside.all() else f"{inside.sum()} of {len(values)}"
+
+
+def rock_table(rock: dict, summaries: list[dict]) -> pd.DataFrame:
+    """The paper's Table 1-4 for one rock, over its training runs."""
+    geometry, lab, paper = rock["geometry"], rock["laboratory"], rock.get("paper", {})
+    rows = [
+        ("geometry", "cylinder height", "mm", "", "", f"{geometry['height'] * 1e3:g}", ""),
+        ("geometry", "cylinder radius", "mm", "", "", f"{geometry['radius'] * 1e3:g}", ""),
+        ("geometry", "particle radii", "mm", "", "",
+         f"{geometry['r_min'] * 1e3:g} - {geometry['r_max'] * 1e3:g}", ""),
+        ("geometry", "particle density", "kg/m^3", _span(lab.get("density", [np.nan] * 2), 1),
+         "", f"{geometry['density']:g}", _inside([geometry["density"]], lab.get("density"))),
+        ("geometry", "particles", "-", "", str(paper.get("particles", "")),
+         _span([s["particles"] for s in summaries], 1, 6), ""),
+        ("geometry", "bonds", "-", "", "", _span([s["bonds"] for s in summaries], 1, 6), ""),
+        ("geometry", "solid fraction", "-", "", "",
+         _span([s["solid_fraction"] for s in summaries], 1, 3), ""),
+        ("geometry", "time step", "s", "", f"{paper['time_step']:.4g}" if "time_step" in paper else "",
+         _span([s["time_step"] for s in summaries], 1, 4), ""),
+        ("geometry", "run time (one core)", "s", "", f"{paper.get('computational_time', '')}",
+         _span([s["wall_time"] for s in summaries], 1, 3), ""),
+    ]
+    for name, (label, unit, scale) in MICRO.items():
+        paper_value = _span(paper[name], scale) if name in paper else ""
+        rows.append(("micro-parameters", label, unit, "", paper_value,
+                     _span([s["micro"][name] for s in summaries], scale), ""))
+    for name, (label, unit, scale) in MACRO.items():
+        values = [s[name] for s in summaries]
+        rows.append(("macro-parameters", label, unit,
+                     _span(lab[name], scale) if name in lab else "",
+                     _span(paper[name], scale) if name in paper else "",
+                     _span(values, scale), _inside(values, lab.get(name))))
+    return pd.DataFrame(rows, columns=["group", "quantity", "unit", "laboratory", "paper (ESyS)",
+                                       "failcast", "failcast runs inside lab range"])
+
+
+def write_table(table: pd.DataFrame, markdown: Path, csv: Path, title: str = "") -> None:
+    heading = f"# {title}\n\n" if title else ""
+    write_atomically(Path(markdown), heading + table.to_markdown(index=False) + "\n")
+    write_atomically(Path(csv), table.to_csv(index=False))
+
+
+def _mean_std(mean: float, std: float, scale: float = 1.0) -> str:
+    return f"{mean * scale:.3g} ± {std * scale:.2g}"
+
+
+def paper_vs_failcast(metrics: pd.DataFrame, verification: pd.DataFrame, summaries: list[dict],
+                      config: dict) -> pd.DataFrame:
+    """Section 3.3 metrics, verification R² per test, and each rock's macro-properties."""
+    from failcast import paper
+
+    rows = []
+    for target, reported in paper.TEST_METRICS.items():
+        for metric, (mean, std) in reported.items():
+            row = {"section": "3.3 test metrics", "item": f"{target} {metric.upper()}",
+                   "paper": _mean_std(mean, std)}
+            for protocol in ("random", "grouped"):
+                found = metrics[(metrics.target == target) & (metrics.protocol == protocol)]
+                row[f"failcast ({protocol} split)"] = (
+                    _mean_std(found[f"cv_{metric}_mean"].iloc[0], found[f"cv_{metric}_std"].iloc[0])
+                    if len(found) else "")
+            rows.append(row)
+    for target, reported in paper.VERIFICATION_R2.items():
+        for test, value in reported.items():
+            row = {"section": "3.5 verification R²", "item": f"{target} {test}",
+                   "paper": f"{value:.3g}"}
+            for protocol in ("random", "grouped"):
+                found = verification[(verification.target == target)
+                                     & (verification.protocol == protocol)
+                                     & verification.run.str.endswith(f"_{test}")]
+                row[f"failcast ({protocol} split)"] = f"{found.r2.iloc[0]:.3g}" if len(found) else ""
+            rows.append(row)
+    for rock_id, rock in config["rocks"].items():
+        runs = [s for s in summaries if s.get("rock") == rock_id]
+        for name, (label, unit, scale) in MACRO.items():
+            if not runs:
+                continue
+            rows.append({"section": f"{rock_id} macro-parameters", "item": f"{label} ({unit})",
+                         "paper": _span(rock["paper"][name], scale) if name in rock.get("paper", {}) else "",
+                         "failcast": _span([s[name] for s in runs], scale),
+                         "laboratory": _span(rock["laboratory"][name], scale)
+                         if name in rock["laboratory"] else ""})
+    return pd.DataFrame(rows).fillna("")
