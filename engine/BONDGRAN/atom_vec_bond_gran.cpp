@@ -117,9 +117,10 @@ void AtomVecBondGran::copy(int i, int j, int delflag)
 
 int AtomVecBondGran::pack_history(int i, double *buf)
 {
-  const int n = atom->num_bond[i]*NHISTORY;
-  memcpy(buf,atom->bond_hist[i][0],sizeof(double)*n);
-  return n;
+  const int nbond = atom->num_bond[i];
+  for (int m = 0; m < nbond; m++)
+    memcpy(&buf[m*NHISTORY],current_history(atom,i,m),sizeof(double)*NHISTORY);
+  return nbond*NHISTORY;
 }
 
 int AtomVecBondGran::unpack_history(int i, const double *buf)

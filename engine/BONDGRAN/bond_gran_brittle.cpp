@@ -79,6 +79,16 @@ struct BondSprings {
   }
 };
 
+/* Elastic energy of one bond: its four springs, the bending one as applied. */
+inline double spring_energy(const BondSprings &k, double stretch, const double *hist,
+                            double bending_factor)
+{
+  const double *shear = &hist[BondGran::SHEAR], *bend = &hist[BondGran::BEND];
+  const double twist = hist[BondGran::TWIST];
+  return 0.5*k.normal*stretch*stretch + 0.5*dot3(shear,shear)/k.shear
+         + 0.5*twist*twist/k.twist + 0.5*bending_factor*dot3(bend,bend)/k.bend;
+}
+
 }  // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -93,7 +103,6 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   check_pending = true;
   nbroken_run = 0;
   rebuild_fix = NULL;
-  elastic_energy_local = 0.0;
 }
 
 BondGranBrittle::~BondGranBrittle()
@@ -332,27 +341,43 @@ void BondGranBrittle::compute(int eflag, int vflag)
   const double dt = update->setupflag ? 0.0 : update->dt;
 
   int nbroken_local = 0;
-  elastic_energy_local = 0.0;
 
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
-    double *hist = bond_hist[i1][bondlist[n][3]];
-    if (is_broken(hist)) continue;
+    const int slot1 = bondlist[n][3];
+    double *own = bond_hist[i1][slot1];
+    if (is_broken(own)) continue;
 
     // Evaluate every bond from its lower-tag end so that the two processors
     // holding a bond across their boundary compute bit-identical histories.
     const int a = tag[i1] < tag[i2] ? i1 : i2;
     const int b = a == i1 ? i2 : i1;
+    const bool partner_local = i2 < nlocal;
 
     double axis[3] = {x[b][0]-x[a][0], x[b][1]-x[a][1], x[b][2]-x[a][2]};
     const double length = sqrt(dot3(axis,axis));
     if (length <= 0.0) error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
     for (int k = 0; k < 3; k++) axis[k] /= length;
 
-    if (hist[STATE] == UNSET) {
-      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
-      hist[STATE] = INTACT;
-      hist[LENGTH0] = length;
+    // the copy kept current: the lower-tag atom's when both are here (see
+    // current_history); slot2 is the bond's slot in i2's list, if i2 is local
+    int slot2 = -1;
+    if (partner_local) {
+      const double known = own[a == i1 ? SLOT_HIGHER : SLOT_LOWER];
+      slot2 = (own[STATE] == UNSET || known < 0) ? partner_slot(i2,tag[i1]) : (int) known;
+    }
+    double *hist = (a == i1 || !partner_local) ? own : bond_hist[i2][slot2];
+    double *twin = partner_local ? (hist == own ? bond_hist[i2][slot2] : own) : NULL;
+
+    if (hist[STATE] == UNSET || (partner_local && hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] < 0)) {
+      if (hist[STATE] == UNSET) {
+        for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
+        hist[STATE] = INTACT;
+        hist[LENGTH0] = length;
+      }
+      hist[a == i1 ? SLOT_LOWER : SLOT_HIGHER] = slot1;
+      hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] = slot2;
+      if (twin) memcpy(twin,hist,sizeof(double)*NHISTORY);
     }
     const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
                         radius[a],radius[b],hist[LENGTH0]);
@@ -398,12 +423,16 @@ void BondGranBrittle::compute(int eflag, int vflag)
     const bool breaks = sigma >= c_b/tan_phi || tau >= c_b - sigma*tan_phi;
 
     if (breaks) {
-      for (int c = 0; c < NHISTORY; c++) hist[c] = 0.0;
+      for (int c = SHEAR; c <= BEND+2; c++) hist[c] = 0.0;  // slots and rest length stay
       hist[STATE] = BROKEN;
       hist[BROKEN_AT] = (double) update->ntimestep;
       // type 0 takes the bond out of the bond list at the next build (so its
       // atoms may drift apart beyond the ghost cut-off) and out of write_data
-      atom->bond_type[i1][bondlist[n][3]] = 0;
+      atom->bond_type[i1][slot1] = 0;
+      if (twin) {
+        memcpy(twin,hist,sizeof(double)*NHISTORY);
+        atom->bond_type[i2][slot2] = 0;
+      }
       // count each bond once: a bond across processors is listed on both
       if (i2 < nlocal || i1 == a) nbroken_local++;
     } else {
@@ -441,24 +470,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
           torque[b][c] += -lever_b*arm_torque[c] + moment_b[c];
         }
       }
-      const double ebond = 0.5*k.normal*stretch*stretch
-                           + 0.5*dot3(shear,shear)/k.shear
-                           + 0.5*hist[TWIST]*hist[TWIST]/k.twist
-                           + 0.5*bending_factor*dot3(bend,bend)/k.bend;
-      // half to each end this processor owns, so a bond across processors counts once
-      elastic_energy_local += 0.5*ebond*((a < nlocal) + (b < nlocal));
       if (evflag) {
+        const double ebond = spring_energy(k,stretch,hist,bending_factor);
         const double fbond = -normal_force/length;
         ev_tally(a,b,nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
       }
     }
 
-    // keep the partner's copy of a bond between two local atoms identical
-    if (i2 < nlocal) {
-      const int twin_slot = partner_slot(i2,tag[i1]);
-      memcpy(bond_hist[i2][twin_slot],hist,sizeof(double)*NHISTORY);
-      atom->bond_type[i2][twin_slot] = atom->bond_type[i1][bondlist[n][3]];
-    }
   }
 
   // a broken pair joins the contact model at the next step's neighbor build
@@ -469,6 +487,33 @@ void BondGranBrittle::compute(int eflag, int vflag)
     nbroken_run += nbroken_step;
     rebuild_fix->next_reneighbor = update->ntimestep + 1;
   }
+}
+
+/* ----------------------------------------------------------------------
+   elastic energy of this processor's share of the intact bonds, from the
+   current positions and histories (computed on demand: outputs need it
+   rarely, the force loop every step)
+------------------------------------------------------------------------- */
+
+double BondGranBrittle::elastic_energy() const
+{
+  double **x = atom->x;
+  double *radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  double energy = 0.0;
+  for (int n = 0; n < neighbor->nbondlist; n++) {
+    const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
+    const double *hist = current_history(atom,i1,bondlist[n][3]);
+    if (hist[STATE] != INTACT) continue;
+    const double d[3] = {x[i2][0]-x[i1][0], x[i2][1]-x[i1][1], x[i2][2]-x[i1][2]};
+    const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
+                        radius[i1],radius[i2],hist[LENGTH0]);
+    const double stretch = sqrt(dot3(d,d)) - hist[LENGTH0];
+    // half to each end this processor owns, so a bond across processors counts once
+    energy += 0.5*spring_energy(k,stretch,hist,bending_factor)*((i1 < nlocal) + (i2 < nlocal));
+  }
+  return energy;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -52,8 +52,8 @@ class BondGranBrittle : public Bond {
   double single(int, double, int, int, double &);
 
   double critical_timestep() const { return dt_critical; }
-  // elastic energy of this processor's share of the intact bonds at the last evaluation
-  double elastic_energy() const { return elastic_energy_local; }
+  // elastic energy of this processor's share of the intact bonds, now
+  double elastic_energy() const;
   bigint broken_this_run() const { return nbroken_run; }
 
  private:
@@ -67,7 +67,6 @@ class BondGranBrittle : public Bond {
   bool check_pending;      // compute the critical step at the next evaluation
   bigint nbroken_run;      // bonds broken since the run began (all procs)
   class Fix *rebuild_fix;  // forces a neighbor rebuild after a break
-  double elastic_energy_local;
 
   void allocate();
   void check_time_step();

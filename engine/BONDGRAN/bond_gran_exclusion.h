@@ -23,7 +23,9 @@ enum HistoryValue {
   TWIST = 5,      // twisting moment on the higher-tag particle, along the bond axis
   BEND = 6,       // 6,7,8: bending moment on the higher-tag particle (full k_b * angle)
   BROKEN_AT = 9,  // time step at which the bond broke
-  NHISTORY = 10
+  SLOT_LOWER = 10,   // the bond's slot in its lower-tag atom's list (-1: not yet known here)
+  SLOT_HIGHER = 11,  // the bond's slot in its higher-tag atom's list
+  NHISTORY = 12
 };
 
 const double UNSET = 0.0;
@@ -31,6 +33,21 @@ const double INTACT = 1.0;
 const double BROKEN = 2.0;
 
 inline bool is_broken(const double *history) { return history[STATE] == BROKEN; }
+
+/* Both atoms of a bond keep a copy of its history.  The lower-tag atom's copy
+   is the one kept current when both atoms are on this processor (a bond
+   across processors is evolved identically on both); the other copy follows
+   it on breaking, and whenever the atom's data leave the processor (exchange,
+   restart) the current copy is what gets packed. */
+inline const double *current_history(Atom *atom, int i, int m)
+{
+  double *own = atom->bond_hist[i][m];
+  const int partner = atom->bond_atom[i][m];
+  if (partner > atom->tag[i] || own[STATE] == UNSET || own[SLOT_LOWER] < 0) return own;
+  const int j = atom->map(partner);
+  if (j < 0 || j >= atom->nlocal) return own;
+  return atom->bond_hist[j][(int) own[SLOT_LOWER]];
+}
 
 }  // namespace BondGran
 

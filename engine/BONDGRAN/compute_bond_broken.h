@@ -7,7 +7,7 @@
    Global vector of 5: [1] broken bonds, [2] bonds, [3] broken ratio,
    [4] critical time step of the bond network (s; from bond_style
    gran/brittle, set at the start of every run), [5] elastic energy stored
-   in the intact bonds at the last force evaluation (J).  Bonds are counted
+   in the intact bonds at the current positions (J).  Bonds are counted
    from the bond history, so the counts are right after read_restart too.
    The group is ignored: all bonds are counted.
 ------------------------------------------------------------------------- */

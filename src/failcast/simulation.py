@@ -173,8 +173,11 @@ def read_checkpoints(path: Path) -> pd.DataFrame:
 
 def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
                     *, ranks: int = 1, launcher: str = "mpirun", timeout: float | None = None,
-                    labels: dict | None = None) -> RunResult:
-    """Run one compression in ``folder``; ``labels`` (run id, rock ...) go into macro.json."""
+                    labels: dict | None = None, binary: Path | None = None) -> RunResult:
+    """Run one compression in ``folder``; ``labels`` (run id, rock ...) go into macro.json.
+
+    ``binary`` defaults to the engine built from the current sources."""
+    binary = Path(binary) if binary else engine.binary_path()
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     for finished in ("checkpoints.parquet", "macro.json"):
@@ -183,7 +186,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     deck = render_compression_deck(folder, sample, stats, micro, loading)
     (folder / "checkpoints.txt").unlink(missing_ok=True)
     started = time.perf_counter()
-    log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout)
+    log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout, binary=binary)
     wall_time = time.perf_counter() - started
     checkpoints = read_checkpoints(folder / "checkpoints.txt")
     macro = macro_properties(checkpoints)
@@ -193,7 +196,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
         "time_step": _logged_time_step(log), "steps": int(checkpoints.step.iloc[-1]),
         "wall_time": wall_time, "ranks": ranks,
         "sample": asdict(sample), "micro": asdict(micro), "loading": asdict(loading),
-        "engine": str(engine.binary_path()),
+        "engine": str(binary),
     }
     staged = folder / ".checkpoints.parquet.partial"
     checkpoints.to_parquet(staged, index=False)

@@ -20,8 +20,8 @@ def record_engine(output: str, jobs: int) -> None:
     write_atomically(Path(output), json.dumps(record, indent=2) + "\n")
 
 
-def simulate_run(spec: RunSpec, rock: dict, sample: dict, loading: dict, table: str, *,
-                 ranks: int, launcher: str) -> None:
+def simulate_run(engine_record: str, spec: RunSpec, rock: dict, sample: dict, loading: dict,
+                 table: str, *, ranks: int, launcher: str) -> None:
     settings = {"rocks": {spec.rock: rock}, "sample": sample, "loading": loading}
     micro = spec.micro(rock["micro"])
     run_compression(
@@ -29,7 +29,7 @@ def simulate_run(spec: RunSpec, rock: dict, sample: dict, loading: dict, table: 
         configuration.sample_of(settings, spec.rock, seed=spec.seed),
         configuration.micro_of(settings, spec.rock, **micro),
         configuration.loading_of(settings, particle_dumps=spec.particle_dumps),
-        ranks=ranks, launcher=launcher,
+        ranks=ranks, launcher=launcher, binary=json.loads(Path(engine_record).read_text())["binary"],
         labels={"run": spec.run_id, "rock": spec.rock, "split": spec.split, "kind": spec.kind})
 
 

@@ -1,0 +1,118 @@
+"""The whole study through Snakemake on the smoke profile (tiny samples, every rule).
+
+One smoke run in a scratch working directory feeds all tests here: every
+table and figure exists, datasets have the schema, metrics are finite, the
+verification covers all eight tests, a second invocation has nothing to do,
+and an interrupted run resumes without recomputing finished runs.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from failcast.learning import FEATURES
+
+REPO = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.engine
+
+
+def snakemake(workdir: Path, *extra: str, **kwargs) -> subprocess.CompletedProcess:
+    command = ["snakemake", "--profile", str(REPO / "profiles" / "smoke"),
+               "--directory", str(workdir), *extra]
+    return subprocess.run(command, cwd=REPO, capture_output=True, text=True, **kwargs)
+
+
+def expected_outputs(workdir: Path) -> list[Path]:
+    names = ["metrics", "verification", "paper_vs_failcast"]
+    rocks = ["rock1", "rock2", "rock3", "rock4"]
+    files = [f"results/tables/{n}.{e}" for n in names for e in ("md", "csv")]
+    files += [f"results/tables/table_{r}.{e}" for r in rocks for e in ("md", "csv")]
+    files += [f"results/figures/{kind}_{r}.png" for kind in ("stress_strain", "sample")
+              for r in rocks]
+    files += [f"results/figures/{f}.png" for f in ("predicted_vs_actual", "shap",
+                                                   "verification_axial_stress",
+                                                   "verification_time_to_failure_ms")]
+    return [workdir / f for f in files]
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory, liggghts):
+    workdir = tmp_path_factory.mktemp("smoke")
+    result = snakemake(workdir, timeout=1500)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return workdir
+
+
+def test_every_table_and_figure_is_written(smoke):
+    for path in expected_outputs(smoke):
+        assert path.exists() and path.stat().st_size > 0, path
+        if path.suffix == ".png":
+            assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_datasets_have_the_schema(smoke):
+    smoke_config = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    runs_per_rock = smoke_config["study"]["training_runs"]
+    training = pd.read_parquet(smoke / "results/dataset/training.parquet")
+    verification = pd.read_parquet(smoke / "results/dataset/verification.parquet")
+    for table in (training, verification):
+        for column in ["run", "rock", "split", "step", "time", "strain", "stress",
+                       "time_to_failure", *FEATURES]:
+            assert column in table.columns
+        assert table[FEATURES].notna().all().all()
+    assert training.run.nunique() == 4 * runs_per_rock
+    assert set(training.split) == {"training"} and set(verification.split) == {"verification"}
+    assert not set(training.run) & set(verification.run)
+
+
+def test_metrics_are_finite_and_verification_covers_all_eight_tests(smoke):
+    metrics = pd.read_csv(smoke / "results/tables/metrics.csv")
+    assert set(zip(metrics.target, metrics.protocol)) == {
+        (t, p) for t in ("axial_stress", "time_to_failure_ms") for p in ("random", "grouped")}
+    numeric = metrics.filter(regex="^(cv|holdout)_")
+    assert numeric.notna().all().all()
+    # the grouped protocol never shares a run between training and hold-out
+    assert (metrics[metrics.protocol == "grouped"].shared_runs == 0).all()
+    verification = pd.read_csv(smoke / "results/tables/verification.csv")
+    tests = {run.split("_")[1] for run in verification.run}
+    assert tests == {f"test{r}{k}" for r in range(1, 5) for k in (1, 2)}
+    assert verification[["r2", "mae", "mse"]].notna().all().all()
+    assert len(verification) == 8 * 2 * 2
+
+
+def test_a_second_invocation_has_nothing_to_do(smoke):
+    again = snakemake(smoke, "--dry-run")
+    assert again.returncode == 0
+    assert "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_an_interrupted_run_resumes_without_recomputing(smoke, tmp_path):
+    workdir = tmp_path / "interrupted"
+    process = subprocess.Popen(
+        ["snakemake", "--profile", str(REPO / "profiles" / "smoke"), "--directory",
+         str(workdir), "--cores", "1"], cwd=REPO, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL, start_new_session=True)
+    runs = workdir / "results" / "runs"
+    deadline = time.time() + 600
+    while time.time() < deadline and len(list(runs.glob("*/macro.json"))) < 2:
+        time.sleep(0.5)
+    os.killpg(process.pid, signal.SIGINT)  # as Ctrl-C does
+    process.wait(timeout=120)
+    finished = {p.parent.name: p.stat().st_mtime_ns for p in runs.glob("*/macro.json")}
+    assert len(finished) >= 2
+    # a run folder without both results is unfinished, never half-written
+    for folder in runs.iterdir():
+        has_table = (folder / "checkpoints.parquet").exists()
+        assert has_table == (folder / "macro.json").exists(), folder
+    resumed = snakemake(workdir, "--until", "dataset", timeout=1500)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    for run, mtime in finished.items():
+        assert (runs / run / "macro.json").stat().st_mtime_ns == mtime, run
