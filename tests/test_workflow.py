@@ -94,7 +94,7 @@ def test_a_second_invocation_has_nothing_to_do(smoke):
     assert "Nothing to be done" in again.stdout + again.stderr
 
 
-def test_an_interrupted_run_resumes_without_recomputing(smoke, tmp_path):
+def test_an_interrupted_run_resumes_without_recomputing(tmp_path, liggghts):
     workdir = tmp_path / "interrupted"
     process = subprocess.Popen(
         ["snakemake", "--profile", str(REPO / "profiles" / "smoke"), "--directory",
@@ -104,9 +104,12 @@ def test_an_interrupted_run_resumes_without_recomputing(smoke, tmp_path):
     deadline = time.time() + 600
     while time.time() < deadline and len(list(runs.glob("*/macro.json"))) < 2:
         time.sleep(0.5)
+    # runs whose results exist now; Snakemake registers a job as done just
+    # after its script returns, so give it a moment before the interruption
+    finished = {p.parent.name: p.stat().st_mtime_ns for p in runs.glob("*/macro.json")}
+    time.sleep(3)
     os.killpg(process.pid, signal.SIGINT)  # as Ctrl-C does
     process.wait(timeout=120)
-    finished = {p.parent.name: p.stat().st_mtime_ns for p in runs.glob("*/macro.json")}
     assert len(finished) >= 2
     # a run folder without both results is unfinished, never half-written
     for folder in runs.iterdir():

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from failcast import engine
-from failcast.datafile import write_atomically
+from failcast.atomic import write_text
 from failcast.simulation import Loading, MicroParameters, Sample, run_compression
 
 LOOP_LINE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     report = engine_benchmark(args.folder)
     text = json.dumps(report, indent=2) + "\n"
-    write_atomically(args.folder / "report.json", text)
+    write_text(args.folder / "report.json", text)
     sys.stdout.write(text)
     return 0
 

@@ -7,12 +7,12 @@ once each in a ``Bonds`` section (read_data stores them on both atoms under
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from failcast.atomic import write_text
 
 
 @dataclass(frozen=True)
@@ -22,20 +22,6 @@ class BondedSpheres:
     density: float  # kg/m^3
     bonds: np.ndarray  # (M, 2) zero-based particle indices
     box: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` so that ``path`` is either absent, old, or complete."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, staged = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w") as out:
-            out.write(text)
-        os.replace(staged, path)
-    except BaseException:
-        os.unlink(staged)
-        raise
 
 
 def write_data_file(path: Path, spheres: BondedSpheres, title: str = "bonded spheres") -> None:
@@ -54,7 +40,7 @@ def write_data_file(path: Path, spheres: BondedSpheres, title: str = "bonded sph
     if len(bonds):  # LIGGGHTS rejects an empty Bonds section
         lines += ["", "Bonds", ""]
         lines += [f"{n} 1 {i + 1} {j + 1}" for n, (i, j) in enumerate(bonds, start=1)]
-    write_atomically(path, "\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def _is_number(word: str) -> bool:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from failcast.datafile import write_atomically
+from failcast.atomic import write_text
 
 TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "liggghts_templates"
 PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
@@ -56,4 +56,4 @@ def write_platen_stl(path: Path, half_width: float, height: float, name: str) ->
         lines.append("    endloop")
         lines.append("  endfacet")
     lines.append(f"endsolid {name}")
-    write_atomically(path, "\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")

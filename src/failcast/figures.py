@@ -12,8 +12,6 @@ absent, old or complete (temporary file in the same folder, then
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -24,7 +22,8 @@ from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
-from failcast.learning import PROTOCOLS, TARGETS, _readable, add_targets, model_list, shap_importance
+from failcast.atomic import staged
+from failcast.learning import PROTOCOLS, TARGETS, add_targets, model_list, shap_importance
 
 DPI = 150
 FEATURE_VALUE_CMAP = "coolwarm"
@@ -37,19 +36,9 @@ def _figure(width: float, height: float) -> Figure:
 
 
 def _save(figure: Figure, path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, staged = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".png")
-    try:
-        with os.fdopen(handle, "wb") as out:
-            figure.savefig(out, format="png", dpi=DPI)
-        _readable(staged)
-        os.replace(staged, path)
-    except BaseException:
-        if os.path.exists(staged):
-            os.unlink(staged)
-        raise
-    return path
+    with staged(path) as scratch:
+        figure.savefig(scratch, format="png", dpi=DPI)
+    return Path(path)
 
 
 def _identity_line(ax, *arrays) -> None:

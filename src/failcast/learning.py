@@ -23,8 +23,6 @@ the same settings give identical models and metrics, whatever ``n_jobs``.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,6 +33,8 @@ import pandas as pd
 from sklearn.ensemble import RandomForestRegressor
 from sklearn.metrics import mean_absolute_error, mean_squared_error, r2_score
 from sklearn.model_selection import GridSearchCV, GroupKFold, GroupShuffleSplit, KFold, train_test_split
+
+from failcast.atomic import staged
 
 FEATURES = ["vx_mean", "vx_std", "vy_mean", "vy_std", "vz_mean", "vz_std", "bonds"]
 PROTOCOLS = ("random", "grouped")
@@ -403,26 +403,9 @@ def shap_importance(values: np.ndarray, feature_names) -> pd.Series:
 
 def save_model(model: TrainedModel, path) -> Path:
     """Write ``model`` with joblib so that ``path`` is absent, old or complete."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, staged = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    os.close(handle)
-    try:
-        joblib.dump(model, staged, compress=3)
-        _readable(staged)
-        os.replace(staged, path)
-    except BaseException:
-        if os.path.exists(staged):
-            os.unlink(staged)
-        raise
-    return path
-
-
-def _readable(path: str) -> None:
-    """Give a staged file the mode a plain ``open`` would (mkstemp makes it 0600)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
+    with staged(path) as scratch:
+        joblib.dump(model, scratch, compress=3)
+    return Path(path)
 
 
 def load_model(path) -> TrainedModel:

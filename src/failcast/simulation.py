@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from failcast import engine, packing
-from failcast.datafile import write_atomically
+from failcast.atomic import staged, write_text
 from failcast.deck import render, write_platen_stl
 from failcast.macro import macro_properties, with_time_to_failure
 
@@ -154,7 +154,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "max_steps": loading.max_steps,
     }
     deck = folder / "in.compression"
-    write_atomically(deck, render("compression.in", parameters))
+    write_text(deck, render("compression.in", parameters))
     return deck
 
 
@@ -198,10 +198,9 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
         "sample": asdict(sample), "micro": asdict(micro), "loading": asdict(loading),
         "engine": str(binary),
     }
-    staged = folder / ".checkpoints.parquet.partial"
-    checkpoints.to_parquet(staged, index=False)
-    staged.replace(folder / "checkpoints.parquet")
-    write_atomically(folder / "macro.json", json.dumps(summary, indent=2, default=list) + "\n")
+    with staged(folder / "checkpoints.parquet") as scratch:
+        checkpoints.to_parquet(scratch, index=False)
+    write_text(folder / "macro.json", json.dumps(summary, indent=2, default=list) + "\n")
     return RunResult(folder, checkpoints, summary)
 
 

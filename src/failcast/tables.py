@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from failcast.datafile import write_atomically
+from failcast.atomic import write_text
 
 # macro-property: (label, unit, scale from SI to the unit)
 MACRO = {
@@ -76,8 +76,8 @@ def rock_table(rock: dict, summaries: list[dict]) -> pd.DataFrame:
 
 def write_table(table: pd.DataFrame, markdown: Path, csv: Path, title: str = "") -> None:
     heading = f"# {title}\n\n" if title else ""
-    write_atomically(Path(markdown), heading + table.to_markdown(index=False) + "\n")
-    write_atomically(Path(csv), table.to_csv(index=False))
+    write_text(Path(markdown), heading + table.to_markdown(index=False) + "\n")
+    write_text(Path(csv), table.to_csv(index=False))
 
 
 def _mean_std(mean: float, std: float, scale: float = 1.0) -> str:

@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
+from failcast.atomic import staged  # noqa: E402
 from failcast.datafile import BondedSpheres, read_data_file  # noqa: E402
 
 
@@ -58,9 +59,7 @@ def sample_views(initial_data: Path, final_data: Path, path: Path, title: str) -
                               f"({broken} broken)")
     figure.suptitle(title)
     figure.tight_layout()
-    path = Path(path)
-    staged = path.with_name(f".{path.stem}.partial.png")
-    figure.savefig(staged, dpi=120)
+    with staged(path) as scratch:
+        figure.savefig(scratch, format="png", dpi=120)
     plt.close(figure)
-    staged.replace(path)
-    return path
+    return Path(path)

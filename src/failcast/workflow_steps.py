@@ -9,7 +9,7 @@ import pandas as pd
 
 from failcast import config as configuration
 from failcast import engine
-from failcast.datafile import write_atomically
+from failcast.atomic import staged, write_text
 from failcast.simulation import run_compression
 from failcast.study import RunSpec
 
@@ -17,7 +17,7 @@ from failcast.study import RunSpec
 def record_engine(output: str, jobs: int) -> None:
     binary = engine.build(jobs=jobs)
     record = {"binary": str(binary), "key": engine.build_key(), "version": engine.version(binary)}
-    write_atomically(Path(output), json.dumps(record, indent=2) + "\n")
+    write_text(Path(output), json.dumps(record, indent=2) + "\n")
 
 
 def simulate_run(engine_record: str, spec: RunSpec, rock: dict, sample: dict, loading: dict,
@@ -40,16 +40,12 @@ def build_dataset(tables: list[str], output: str) -> None:
         summary = json.loads((Path(table).parent / "macro.json").read_text())
         labels = {key: summary[key] for key in ("run", "rock", "split", "kind")}
         parts.append(pd.read_parquet(table).assign(**labels))
-    dataset = pd.concat(parts, ignore_index=True)
-    staged = Path(output).with_name(f".{Path(output).name}.partial")
-    dataset.to_parquet(staged, index=False)
-    staged.replace(output)
+    _write_parquet(pd.concat(parts, ignore_index=True), output)
 
 
 def _write_parquet(frame: pd.DataFrame, output: str) -> None:
-    staged = Path(output).with_name(f".{Path(output).name}.partial")
-    frame.to_parquet(staged, index=False)
-    staged.replace(output)
+    with staged(output) as scratch:
+        frame.to_parquet(scratch, index=False)
 
 
 def learning_settings(settings: dict, threads: int = 1) -> "learning.LearningSettings":
@@ -74,9 +70,8 @@ def explain_model(model_path: str, dataset: str, output: str) -> None:
 
     model = learning.load_model(model_path)
     values, rows = learning.shap_values(model, pd.read_parquet(dataset))
-    staged = Path(output).with_name(f".{Path(output).name}.partial")
-    joblib.dump({"target": model.target, "values": values, "rows": rows}, staged)
-    staged.replace(output)
+    with staged(output) as scratch:
+        joblib.dump({"target": model.target, "values": values, "rows": rows}, scratch)
 
 
 def _load_models(paths: list[str]) -> dict:
