@@ -93,6 +93,12 @@ study:
   spread: {E_b: 0.01, c_b: 0.02}   # relative half-widths of the training draws
   seed: 2024
 
+calibration:
+  enabled: true
+  max_runs: 8
+  relative_tolerance: 0.02   # E and UCS within 2 % of the middle of the lab range
+  poisson_tolerance: 0.01
+
 sample:
   seed: 1
   gap_tolerance: 0.05
@@ -100,8 +106,8 @@ sample:
 loading:
   platen_speed: 0.1
   ramp_steps: 2000
-  dt_fraction: 0.2
-  dt_safety: 0.5
+  dt_fraction: 0.5   # measured: E, UCS within 0.1 % of dt_fraction 0.2 on rock 1
+  dt_safety: 1.0     # runs stayed stable to 1.4x the critical estimate, broke down at 2x
   checkpoint_every: 1000
   stop_fraction: 0.6
   bond_damping: 0.05

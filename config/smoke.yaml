@@ -9,6 +9,15 @@ study:
   training_runs: 4
   spread: {E_b: 0.01, c_b: 0.02}
   seed: 2024
+calibration:
+  enabled: true
+  max_runs: 4
+  relative_tolerance: 0.5   # tiny samples: exercise the stage, not its precision
+  poisson_tolerance: 0.5
+
+loading:
+  checkpoint_every: 200   # tiny samples fail within a few thousand steps
+
 learning:
   test_fraction: 0.2
   folds: 3

@@ -7,9 +7,9 @@ import pytest
 
 from failcast import packing
 from failcast.engine import EngineError, run_deck
-from failcast.simulation import Loading, run_compression
+from failcast.simulation import run_compression
 from lammps_io import read_dump_frames, read_thermo
-from small_rock import SMALL_CYLINDER, SMALL_ROCK
+from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 pytestmark = pytest.mark.engine
 
@@ -88,7 +88,7 @@ run 100000
 
 def test_unstable_time_step_is_refused(tmp_path, liggghts):
     write_cluster(tmp_path)
-    dt = 0.6 * critical_step(tmp_path)  # above the default safe fraction 0.5
+    dt = 1.2 * critical_step(tmp_path)  # above the default safe fraction 1.0
     deck = tmp_path / "in.unstable"
     deck.write_text(cluster_deck(1e12, 1, f"timestep {dt!r}\nrun 100\n"))
     with pytest.raises(EngineError, match="exceeds the safe fraction"):
@@ -134,7 +134,7 @@ run 2000
 @pytest.fixture(scope="module")
 def compressed_cylinder(tmp_path_factory, liggghts):
     return run_compression(tmp_path_factory.mktemp("serial"), SMALL_CYLINDER, SMALL_ROCK,
-                           Loading(), timeout=600)
+                           SMALL_LOADING, timeout=600)
 
 
 def test_cylinder_compression_has_linear_start_peak_and_breaking_burst(compressed_cylinder):
@@ -162,7 +162,7 @@ def test_cylinder_compression_has_linear_start_peak_and_breaking_burst(compresse
 
 def test_two_mpi_ranks_agree_with_one(compressed_cylinder, tmp_path):
     serial = compressed_cylinder.checkpoints
-    parallel = run_compression(tmp_path, SMALL_CYLINDER, SMALL_ROCK, Loading(), ranks=2,
+    parallel = run_compression(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, ranks=2,
                                timeout=600).checkpoints
     peak = int(serial.stress.idxmax())
     # the elastic part and the peak agree within 1 %, step by step

@@ -267,7 +267,7 @@ def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts):
 
 
 def test_time_step_above_the_safe_fraction_stops_with_a_clear_error(tmp_path, liggghts):
-    deck = PairDeck(Bond(), ["run 10"], dt_fraction=0.9)  # default dt_safety is 0.5
+    deck = PairDeck(Bond(), ["run 10"], dt_fraction=1.5)  # default dt_safety is 1.0
     with pytest.raises(EngineError, match="critical time step") as failure:
         deck.run(tmp_path)
     assert "in.pair.log" in str(failure.value)

@@ -15,13 +15,13 @@ from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
 from failcast.macro import MacroError, failure_index, macro_properties
-from failcast.simulation import (CHECKPOINT_COLUMNS, FEATURES, Loading, MicroParameters, Sample,
-                                 run_compression)
-from small_rock import SMALL_CYLINDER, SMALL_ROCK
+from failcast.simulation import CHECKPOINT_COLUMNS, FEATURES, MicroParameters, run_compression
+from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 
 def compress(folder, micro=SMALL_ROCK, **loading):
-    return run_compression(folder, SMALL_CYLINDER, micro, Loading(**loading), timeout=600)
+    settings = dataclasses.replace(SMALL_LOADING, **loading)
+    return run_compression(folder, SMALL_CYLINDER, micro, settings, timeout=600)
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +34,7 @@ def test_run_writes_its_table_and_summary(reference):
     folder = reference.folder
     table = pd.read_parquet(folder / "checkpoints.parquet")
     assert list(table.columns) == CHECKPOINT_COLUMNS + ["time_to_failure"]
-    assert (np.diff(table.step) == 1000).all()
+    assert (np.diff(table.step) == SMALL_LOADING.checkpoint_every).all()
     assert np.isfinite(table[FEATURES].to_numpy()).all()
     assert (np.diff(table.bonds) >= 0).all() and table.bonds.iloc[-1] > 0
     summary = json.loads((folder / "macro.json").read_text())
@@ -43,7 +43,7 @@ def test_run_writes_its_table_and_summary(reference):
         assert np.isfinite(summary[key])
     assert 0.0 < summary["poisson_ratio"] < 0.5
     # the time step is the stated fraction of the engine's critical step
-    assert summary["loading"]["dt_fraction"] == 0.2
+    assert summary["loading"]["dt_fraction"] == 0.5
     assert not list(folder.glob(".*partial"))
 
 
@@ -64,7 +64,7 @@ def test_strength_grows_with_cohesion_while_stiffness_barely_moves(reference, tm
 
 @pytest.mark.engine
 def test_loading_is_quasi_static(reference, tmp_path):
-    slower = compress(tmp_path, platen_speed=0.5 * Loading().platen_speed)
+    slower = compress(tmp_path, platen_speed=0.5 * SMALL_LOADING.platen_speed)
     assert slower.summary["ucs"] == pytest.approx(reference.summary["ucs"], rel=0.03)
 
 
@@ -77,7 +77,7 @@ def test_same_seeds_give_the_same_run(reference, tmp_path):
 @pytest.mark.engine
 def test_time_step_above_critical_is_refused_with_the_log_named(tmp_path, liggghts):
     with pytest.raises(EngineError, match="critical time step") as failure:
-        compress(tmp_path, dt_fraction=0.8)
+        compress(tmp_path, dt_fraction=1.5)
     assert str(tmp_path / "in.compression.log") in str(failure.value)
     assert not (tmp_path / "macro.json").exists()
 
@@ -92,7 +92,7 @@ def test_bad_micro_parameters_are_named():
 def test_inverted_radius_range_is_named(tmp_path):
     bad = dataclasses.replace(SMALL_CYLINDER, r_min=0.7e-3)
     with pytest.raises(ValueError, match="inverted"):
-        run_compression(tmp_path, bad, SMALL_ROCK, Loading())
+        run_compression(tmp_path, bad, SMALL_ROCK, SMALL_LOADING)
 
 
 def synthetic_checkpoints(burst_at, peak_at, n=20):

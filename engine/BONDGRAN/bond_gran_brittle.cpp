@@ -98,7 +98,7 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   youngs = poisson = cohesion = tan_friction = radius_multiplier = damping = NULL;
   bending_factor = 0.5;
   lever_midpoint = 0;
-  dt_safety = 0.5;
+  dt_safety = 1.0;
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
   nbroken_run = 0;

@@ -3,7 +3,7 @@
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 
    bond_style gran/brittle [bending_factor F] [lever_arm radius|midpoint]
-                           [dt_safety S]
+                           [dt_safety S (default 1)]
    bond_coeff T E_b nu_b c_b tan_phi_b [radius_multiplier L] [damping B]
 
    Brittle beam (parallel bond) between two spheres, after Potyondy & Cundall

@@ -1,7 +1,6 @@
 # CI smoke profile: tiny samples, every rule, a few minutes on 2 cores.
-# Its products go to .smoke/ (the working directory, relative to this profile),
-# so they never mix with the default study's results/.
+# Run it in its own working directory so its products never mix with the
+# default study's: snakemake --profile profiles/smoke --directory .smoke
 cores: 2
 configfile: [config/config.yaml, config/smoke.yaml]
-directory: ../../.smoke
 rerun-incomplete: true

@@ -72,6 +72,10 @@ class MicroParameters:
         if self.damping < 0:
             raise ValueError(f"micro-parameter damping must be >= 0, got {self.damping}")
 
+    def rock_parameters(self) -> dict:
+        """The parameters that describe the rock (damping is a numerical setting)."""
+        return {k: v for k, v in asdict(self).items() if k != "damping"}
+
 
 @dataclass(frozen=True)
 class Loading:
@@ -79,8 +83,8 @@ class Loading:
 
     platen_speed: float = 0.1  # m/s per platen: the paper's 0.2 mm/ms stroke rate
     ramp_steps: int = 2000  # platen speed ramped linearly from zero over these steps
-    dt_fraction: float = 0.2  # time step as a fraction of the engine's critical step
-    dt_safety: float = 0.5  # the engine refuses dt above this fraction of critical
+    dt_fraction: float = 0.5  # time step as a fraction of the engine's critical step
+    dt_safety: float = 1.0  # the engine refuses dt above this fraction of critical
     checkpoint_every: int = 1000
     stop_fraction: float = 0.6  # stop once stress < this fraction of the peak ...
     min_stop_strain: float = 0.0  # ... and the strain exceeds this

@@ -20,17 +20,39 @@ def record_engine(output: str, jobs: int) -> None:
     write_text(Path(output), json.dumps(record, indent=2) + "\n")
 
 
-def simulate_run(engine_record: str, spec: RunSpec, rock: dict, sample: dict, loading: dict,
-                 table: str, *, ranks: int, launcher: str) -> None:
+def _engine_binary(engine_record: str) -> str:
+    return json.loads(Path(engine_record).read_text())["binary"]
+
+
+def simulate_run(engine_record: str, calibration: str | None, spec: RunSpec, rock: dict,
+                 sample: dict, loading: dict, table: str, *, ranks: int, launcher: str) -> None:
+    """One run of the plan, around the rock's calibrated micro-parameters if given."""
     settings = {"rocks": {spec.rock: rock}, "sample": sample, "loading": loading}
-    micro = spec.micro(rock["micro"])
+    base = json.loads(Path(calibration).read_text())["micro"] if calibration else rock["micro"]
+    micro = spec.micro(base)
     run_compression(
         Path(table).parent,
         configuration.sample_of(settings, spec.rock, seed=spec.seed),
         configuration.micro_of(settings, spec.rock, **micro),
         configuration.loading_of(settings, particle_dumps=spec.particle_dumps),
-        ranks=ranks, launcher=launcher, binary=json.loads(Path(engine_record).read_text())["binary"],
+        ranks=ranks, launcher=launcher, binary=_engine_binary(engine_record),
         labels={"run": spec.run_id, "rock": spec.rock, "split": spec.split, "kind": spec.kind})
+
+
+def calibrate_rock(engine_record: str, rock_id: str, rock: dict, calibration: dict, sample: dict,
+                   loading: dict, output: str) -> None:
+    """Calibrate from the config's micro-parameters; the report lands beside the output."""
+    from failcast.calibration import Targets, calibrate
+
+    settings = {"rocks": {rock_id: rock}, "sample": sample, "loading": loading}
+    targets = Targets.middle_of(rock["laboratory"],
+                                relative_tolerance=calibration["relative_tolerance"],
+                                poisson_tolerance=calibration["poisson_tolerance"])
+    report = calibrate(Path(output).with_suffix(""), configuration.sample_of(settings, rock_id),
+                       configuration.micro_of(settings, rock_id), configuration.loading_of(settings),
+                       targets, max_runs=calibration["max_runs"],
+                       binary=_engine_binary(engine_record))
+    write_text(Path(output), json.dumps(report, indent=2) + "\n")
 
 
 def build_dataset(tables: list[str], output: str) -> None:

@@ -30,6 +30,14 @@ def run_spec(wildcards):
     return RUNS[wildcards.run]
 
 
+def simulation_inputs(wildcards):
+    """The engine, and the rock's calibration when the study calibrates."""
+    inputs = {"engine": "results/engine/liggghts.json"}
+    if config["calibration"]["enabled"]:
+        inputs["calibration"] = f"results/calibration/{RUNS[wildcards.run].rock}.json"
+    return inputs
+
+
 def rock_settings(wildcards):
     """The rock's geometry and micro-parameters: a change reruns only its runs."""
     rock = config["rocks"][RUNS[wildcards.run].rock]
@@ -42,7 +50,8 @@ def rock_config(wildcards):
 
 def rock_outputs(rock):
     """Everything one rock contributes: `snakemake --cores 2 rock_rock1` re-runs it."""
-    return run_outputs([r.run_id for r in RUNS.values() if r.rock == rock]) + [
+    calibration = [f"results/calibration/{rock}.json"] if config["calibration"]["enabled"] else []
+    return calibration + run_outputs([r.run_id for r in RUNS.values() if r.rock == rock]) + [
         f"results/figures/stress_strain_{rock}.png",
         f"results/figures/sample_{rock}.png",
         f"results/tables/table_{rock}.md",

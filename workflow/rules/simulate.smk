@@ -3,7 +3,7 @@
 
 rule simulate:
     input:
-        engine="results/engine/liggghts.json",
+        unpack(simulation_inputs),
     output:
         table="results/runs/{run}/checkpoints.parquet",
         summary="results/runs/{run}/macro.json",

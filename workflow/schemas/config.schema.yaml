@@ -100,6 +100,16 @@ properties:
           c_b: {type: number, minimum: 0, maximum: 0.5}
           tan_phi_b: {type: number, minimum: 0, maximum: 0.5}
       seed: {type: integer, minimum: 0, default: 2024, description: "seed of the parameter draws"}
+  calibration:
+    description: "automatic calibration of each rock's E_b, c_b and nu_b to the middle of its laboratory E, UCS and Poisson's ratio"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true, description: "calibrate before the study; otherwise use the config's micro-parameters"}
+      max_runs: {type: integer, minimum: 1, default: 8, description: "compressions allowed per rock"}
+      relative_tolerance: {type: number, exclusiveMinimum: 0, default: 0.02, description: "E and UCS: allowed relative distance to the target"}
+      poisson_tolerance: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Poisson's ratio: allowed absolute distance"}
   sample:
     description: "how samples are packed and bonded"
     type: object
@@ -126,8 +136,8 @@ properties:
     properties:
       platen_speed: {type: number, exclusiveMinimum: 0, default: 0.1, description: "speed of each platen (m/s); the paper's 0.2 mm/ms stroke rate"}
       ramp_steps: {type: integer, minimum: 1, default: 2000, description: "steps over which the platen speed ramps up from zero"}
-      dt_fraction: {type: number, exclusiveMinimum: 0, default: 0.2, description: "time step / engine's critical time step"}
-      dt_safety: {type: number, exclusiveMinimum: 0, default: 0.5, description: "the engine refuses dt above this fraction of critical"}
+      dt_fraction: {type: number, exclusiveMinimum: 0, default: 0.5, description: "time step / engine's critical time step"}
+      dt_safety: {type: number, exclusiveMinimum: 0, default: 1.0, description: "the engine refuses dt above this fraction of critical"}
       checkpoint_every: {type: integer, minimum: 1, default: 1000, description: "steps between checkpoint rows"}
       stop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "stop once the stress falls below this fraction of its peak"}
       max_steps: {type: integer, minimum: 1, default: 400000, description: "hard cap on a run's steps"}

@@ -1,0 +1,138 @@
+"""Automatic calibration of a rock's micro-parameters to laboratory E, UCS and Poisson's ratio.
+
+The paper's method, automated: E grows linearly with E_b (through the origin,
+as the engine's scaling test shows), UCS with c_b, while cohesion barely
+moves E.  Each iteration runs one compression and moves every knob by a
+secant step on its own property (the first step of E_b and c_b is the
+proportional one, of the Poisson knob a fixed nudge):
+
+    E_b -> E,   c_b -> UCS,   nu_b -> Poisson's ratio.
+
+nu_b moves the macroscopic Poisson's ratio through the bond's shear to
+normal stiffness ratio k_s/k_n = 1/(2(1 + nu_b)): softer shear springs let
+the sample bulge more.  Its reach is bounded (nu_b < 0.5); a target beyond
+it is reported as unreachable rather than chased.
+
+Iteration stops when every property lies within its tolerance of the
+middle of the laboratory range, or fails with a CalibrationError after
+``max_runs`` runs, naming what missed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from failcast.atomic import write_text
+from failcast.simulation import Loading, MicroParameters, Sample, run_compression
+
+# property in the run summary -> the micro-parameter that steers it
+KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "nu_b"}
+NU_B_BOUNDS = (-0.5, 0.49)
+FIRST_NU_B_STEP = 0.1
+
+
+class CalibrationError(RuntimeError):
+    """The targets were not reached within the allowed runs or the knobs' bounds."""
+
+
+@dataclass(frozen=True)
+class Targets:
+    """What a rock is calibrated to: a value and a tolerance per property."""
+
+    youngs_modulus: float
+    ucs: float
+    poisson_ratio: float
+    relative_tolerance: float = 0.02  # for E and UCS
+    poisson_tolerance: float = 0.01  # absolute
+
+    @classmethod
+    def middle_of(cls, laboratory: dict, **tolerances) -> "Targets":
+        return cls(**{name: 0.5 * sum(laboratory[name]) for name in KNOBS}, **tolerances)
+
+    def misses(self, summary: dict) -> dict[str, float]:
+        """Property -> how far it is from its target, for those outside tolerance."""
+        missed = {}
+        for name in KNOBS:
+            target, value = getattr(self, name), summary[name]
+            if name == "poisson_ratio":
+                if abs(value - target) > self.poisson_tolerance:
+                    missed[name] = value - target
+            elif abs(value / target - 1) > self.relative_tolerance:
+                missed[name] = value / target - 1
+        return missed
+
+
+def _secant(history: list[tuple[float, float]], target: float) -> float | None:
+    """Knob value where the line through the last two (knob, property) points hits target."""
+    (x0, y0), (x1, y1) = history[-2], history[-1]
+    if y1 == y0 or x1 == x0:
+        return None
+    return x1 + (target - y1) * (x1 - x0) / (y1 - y0)
+
+
+def next_micro(micro: MicroParameters, history: dict[str, list[tuple[float, float]]],
+               targets: Targets) -> MicroParameters:
+    """The next iteration's parameters from every (knob, property) pair seen so far."""
+    changes = {}
+    for prop, knob in KNOBS.items():
+        points, target = history[prop], getattr(targets, prop)
+        knob_value, value = points[-1]
+        guess = _secant(points, target) if len(points) >= 2 else None
+        if guess is None:
+            if knob == "nu_b":
+                guess = knob_value + (FIRST_NU_B_STEP if value < target else -FIRST_NU_B_STEP)
+            else:  # proportional: the property scales with its knob
+                guess = knob_value * target / value
+        if knob == "nu_b":
+            guess = min(max(guess, NU_B_BOUNDS[0]), NU_B_BOUNDS[1])
+        else:  # a secant through noisy points must not jump by more than a factor 3
+            guess = min(max(guess, knob_value / 3), knob_value * 3)
+        changes[knob] = guess
+    return dataclasses.replace(micro, **changes)
+
+
+def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loading,
+              targets: Targets, *, max_runs: int = 8, binary: Path | None = None) -> dict:
+    """Iterate compressions in ``folder/iteration_NN`` until the targets are met.
+
+    Returns (and writes to ``folder/calibration.json``) the calibrated
+    micro-parameters and every iteration's parameters and properties.
+    """
+    folder = Path(folder)
+    micro = start
+    history: dict[str, list[tuple[float, float]]] = {prop: [] for prop in KNOBS}
+    iterations = []
+    for run in range(1, max_runs + 1):
+        result = run_compression(folder / f"iteration_{run:02d}", sample, micro, loading,
+                                 binary=binary)
+        summary = result.summary
+        misses = targets.misses(summary)
+        iterations.append({"run": run, "micro": micro.rock_parameters(),
+                           **{prop: summary[prop] for prop in (*KNOBS, "critical_strain")},
+                           "wall_time": summary["wall_time"], "misses": misses})
+        if not misses:
+            report = {"micro": micro.rock_parameters(), "targets": dataclasses.asdict(targets),
+                      "runs": run, "wall_time": sum(i["wall_time"] for i in iterations),
+                      "iterations": iterations}
+            write_text(folder / "calibration.json", json.dumps(report, indent=2) + "\n")
+            return report
+        for prop, knob in KNOBS.items():
+            history[prop].append((getattr(micro, knob), summary[prop]))
+        following = next_micro(micro, history, targets)
+        stuck = [p for p, k in KNOBS.items() if p in misses
+                 and getattr(following, k) == getattr(micro, k)]
+        if stuck:
+            raise CalibrationError(f"{', '.join(stuck)} cannot reach the target: its knob "
+                                   f"({', '.join(KNOBS[p] for p in stuck)}) is at its bound; "
+                                   f"last run: {_describe(iterations[-1])}")
+        micro = following
+    raise CalibrationError(f"targets not reached in {max_runs} runs; last run: "
+                           f"{_describe(iterations[-1])}")
+
+
+def _describe(iteration: dict) -> str:
+    return ", ".join(f"{prop} {iteration[prop]:.4g} (off by {miss:+.3g})"
+                     for prop, miss in iteration["misses"].items())

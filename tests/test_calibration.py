@@ -1,0 +1,51 @@
+"""Calibration on a cheap rock: reaches E and UCS targets in few runs, and
+names a target that its knob cannot reach."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from failcast.calibration import CalibrationError, Targets, calibrate, next_micro
+from failcast.simulation import run_compression
+from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
+
+pytestmark = pytest.mark.engine
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory, liggghts):
+    return run_compression(tmp_path_factory.mktemp("reference"), SMALL_CYLINDER, SMALL_ROCK,
+                           SMALL_LOADING).summary
+
+
+def test_reaches_e_and_ucs_targets_within_few_runs(reference, tmp_path):
+    targets = Targets(youngs_modulus=1.4 * reference["youngs_modulus"],
+                      ucs=0.75 * reference["ucs"],
+                      poisson_ratio=reference["poisson_ratio"], poisson_tolerance=0.05)
+    report = calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=6)
+    assert report["runs"] <= 6
+    final = report["iterations"][-1]
+    assert final["youngs_modulus"] == pytest.approx(targets.youngs_modulus, rel=0.02)
+    assert final["ucs"] == pytest.approx(targets.ucs, rel=0.02)
+    assert report["micro"]["E_b"] > SMALL_ROCK.E_b and report["micro"]["c_b"] < SMALL_ROCK.c_b
+    saved = json.loads((tmp_path / "calibration.json").read_text())
+    assert saved["micro"] == report["micro"] and len(saved["iterations"]) == report["runs"]
+
+
+def test_unreachable_poisson_ratio_is_reported(reference, tmp_path):
+    targets = Targets(youngs_modulus=reference["youngs_modulus"], ucs=reference["ucs"],
+                      poisson_ratio=0.49, relative_tolerance=0.5)
+    with pytest.raises(CalibrationError, match="poisson_ratio"):
+        calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=8)
+
+
+def test_first_steps_are_proportional_and_nudge_the_poisson_knob():
+    targets = Targets(youngs_modulus=20e9, ucs=100e6, poisson_ratio=0.25)
+    history = {"youngs_modulus": [(SMALL_ROCK.E_b, 10e9)], "ucs": [(SMALL_ROCK.c_b, 50e6)],
+               "poisson_ratio": [(SMALL_ROCK.nu_b, 0.2)]}
+    following = next_micro(SMALL_ROCK, history, targets)
+    assert following.E_b == pytest.approx(2 * SMALL_ROCK.E_b)
+    assert following.c_b == pytest.approx(2 * SMALL_ROCK.c_b)
+    assert following.nu_b == pytest.approx(SMALL_ROCK.nu_b + 0.1)
