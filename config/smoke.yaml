@@ -14,6 +14,7 @@ calibration:
   max_runs: 4
   relative_tolerance: 0.5   # tiny samples: exercise the stage, not its precision
   poisson_tolerance: 0.5
+  poisson: closest
 
 loading:
   checkpoint_every: 200   # tiny samples fail within a few thousand steps

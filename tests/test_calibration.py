@@ -49,3 +49,11 @@ def test_first_steps_are_proportional_and_nudge_the_poisson_knob():
     assert following.E_b == pytest.approx(2 * SMALL_ROCK.E_b)
     assert following.c_b == pytest.approx(2 * SMALL_ROCK.c_b)
     assert following.nu_b == pytest.approx(SMALL_ROCK.nu_b + 0.1)
+
+
+def test_closest_mode_settles_at_the_bound_and_records_the_miss(reference, tmp_path):
+    targets = Targets(youngs_modulus=reference["youngs_modulus"], ucs=reference["ucs"],
+                      poisson_ratio=0.49, relative_tolerance=0.5, poisson="closest")
+    report = calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=8)
+    assert report["micro"]["nu_b"] == pytest.approx(0.49)
+    assert report["unreachable"]["poisson_ratio"] < 0.49

@@ -10,8 +10,13 @@ proportional one, of the Poisson knob a fixed nudge):
 
 nu_b moves the macroscopic Poisson's ratio through the bond's shear to
 normal stiffness ratio k_s/k_n = 1/(2(1 + nu_b)): softer shear springs let
-the sample bulge more.  Its reach is bounded (nu_b < 0.5); a target beyond
-it is reported as unreachable rather than chased.
+the sample bulge more.  Measured on rock 1 (paper parameters): nu_b 0.25 ->
+0.45 raised Poisson's ratio 0.189 -> 0.210 while E and UCS fell 5 %; the
+bond-radius multiplier 1 -> 0.7 raised it only to 0.200 and halved E and
+UCS, so nu_b is the knob.  Its reach is bounded (nu_b < 0.5): with
+``poisson="required"`` a target beyond it fails the calibration; with
+``poisson="closest"`` the calibration settles for the bound, finishes on E
+and UCS and records the miss.
 
 Iteration stops when every property lies within its tolerance of the
 middle of the laboratory range, or fails with a CalibrationError after
@@ -47,6 +52,11 @@ class Targets:
     poisson_ratio: float
     relative_tolerance: float = 0.02  # for E and UCS
     poisson_tolerance: float = 0.01  # absolute
+    poisson: str = "required"  # or "closest": accept nu_b's bound when the target is beyond it
+
+    def __post_init__(self):
+        if self.poisson not in ("required", "closest"):
+            raise ValueError(f"poisson must be 'required' or 'closest', got {self.poisson!r}")
 
     @classmethod
     def middle_of(cls, laboratory: dict, **tolerances) -> "Targets":
@@ -104,7 +114,8 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
     folder = Path(folder)
     micro = start
     history: dict[str, list[tuple[float, float]]] = {prop: [] for prop in KNOBS}
-    iterations = []
+    iterations: list[dict] = []
+    unreachable: dict = {}  # Poisson's ratio left at nu_b's bound ("closest")
     for run in range(1, max_runs + 1):
         result = run_compression(folder / f"iteration_{run:02d}", sample, micro, loading,
                                  binary=binary)
@@ -114,23 +125,33 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
                            **{prop: summary[prop] for prop in (*KNOBS, "critical_strain")},
                            "wall_time": summary["wall_time"], "misses": misses})
         if not misses:
-            report = {"micro": micro.rock_parameters(), "targets": dataclasses.asdict(targets),
-                      "runs": run, "wall_time": sum(i["wall_time"] for i in iterations),
-                      "iterations": iterations}
-            write_text(folder / "calibration.json", json.dumps(report, indent=2) + "\n")
-            return report
+            return _finish(folder, micro, targets, iterations, unreachable)
         for prop, knob in KNOBS.items():
             history[prop].append((getattr(micro, knob), summary[prop]))
         following = next_micro(micro, history, targets)
         stuck = [p for p, k in KNOBS.items() if p in misses
                  and getattr(following, k) == getattr(micro, k)]
-        if stuck:
+        if stuck == ["poisson_ratio"] and targets.poisson == "closest":
+            targets = dataclasses.replace(targets, poisson_tolerance=float("inf"))
+            unreachable = {"poisson_ratio": summary["poisson_ratio"], "nu_b": micro.nu_b}
+            if not targets.misses(summary):  # E and UCS already met: done at the bound
+                return _finish(folder, micro, targets, iterations, unreachable)
+        elif stuck:
             raise CalibrationError(f"{', '.join(stuck)} cannot reach the target: its knob "
                                    f"({', '.join(KNOBS[p] for p in stuck)}) is at its bound; "
                                    f"last run: {_describe(iterations[-1])}")
         micro = following
     raise CalibrationError(f"targets not reached in {max_runs} runs; last run: "
                            f"{_describe(iterations[-1])}")
+
+
+def _finish(folder: Path, micro: MicroParameters, targets: Targets, iterations: list[dict],
+            unreachable: dict) -> dict:
+    report = {"micro": micro.rock_parameters(), "targets": dataclasses.asdict(targets),
+              "runs": len(iterations), "wall_time": sum(i["wall_time"] for i in iterations),
+              "unreachable": unreachable, "iterations": iterations}
+    write_text(folder / "calibration.json", json.dumps(report, indent=2) + "\n")
+    return report
 
 
 def _describe(iteration: dict) -> str:

@@ -47,7 +47,8 @@ def calibrate_rock(engine_record: str, rock_id: str, rock: dict, calibration: di
     settings = {"rocks": {rock_id: rock}, "sample": sample, "loading": loading}
     targets = Targets.middle_of(rock["laboratory"],
                                 relative_tolerance=calibration["relative_tolerance"],
-                                poisson_tolerance=calibration["poisson_tolerance"])
+                                poisson_tolerance=calibration["poisson_tolerance"],
+                                poisson=calibration["poisson"])
     report = calibrate(Path(output).with_suffix(""), configuration.sample_of(settings, rock_id),
                        configuration.micro_of(settings, rock_id), configuration.loading_of(settings),
                        targets, max_runs=calibration["max_runs"],

@@ -110,6 +110,7 @@ properties:
       max_runs: {type: integer, minimum: 1, default: 8, description: "compressions allowed per rock"}
       relative_tolerance: {type: number, exclusiveMinimum: 0, default: 0.02, description: "E and UCS: allowed relative distance to the target"}
       poisson_tolerance: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Poisson's ratio: allowed absolute distance"}
+      poisson: {enum: [required, closest], default: closest, description: "required: fail when nu_b cannot reach the Poisson target; closest: settle at nu_b's bound and record the miss"}
   sample:
     description: "how samples are packed and bonded"
     type: object
