@@ -17,6 +17,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/learn.smk"
 include: "workflow/rules/outputs.smk"
+include: "workflow/rules/benchmark.smk"
 
 
 rule all:

@@ -119,3 +119,17 @@ learning:
   grid: {n_estimators: [100, 300], max_depth: [null, 10, 20], min_samples_leaf: [1, 2, 4]}
   seed: 0
   shap_samples: 1000
+
+# `snakemake --cores 2 benchmark`: run time against error (not part of the study)
+benchmark:
+  rock: rock1
+  tolerance: 0.02
+  reference: {dt_fraction: 0.1, platen_speed: 0.05, skin_fraction: 0.5, checkpoint_every: 1000}
+  knobs:
+    dt_fraction: [0.2, 0.35, 0.5, 0.7, 1.0]
+    platen_speed: [0.05, 0.1, 0.2, 0.4]
+    skin_fraction: [0.2, 0.5, 1.0]
+    checkpoint_every: [250, 500, 1000, 2000]
+    radius_scale: [0.8, 1.0, 1.25]
+  runs_per_rock: [2, 4, 6, 8, 10]
+  checkpoint_strides: [1, 2, 4]

@@ -35,7 +35,7 @@ from failcast.simulation import Loading, MicroParameters, Sample, run_compressio
 
 # property in the run summary -> the micro-parameter that steers it
 KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "nu_b"}
-NU_B_BOUNDS = (-0.5, 0.49)
+NU_B_BOUNDS = (0.0, 0.49)
 FIRST_NU_B_STEP = 0.1
 
 

@@ -29,6 +29,7 @@ from failcast import engine, packing
 from failcast.atomic import staged, write_text
 from failcast.deck import render, write_platen_stl
 from failcast.macro import macro_properties, with_time_to_failure
+from failcast.sanity import check_run
 
 FEATURES = ["vx_mean", "vx_std", "vy_mean", "vy_std", "vz_mean", "vz_std", "bonds"]
 CHECKPOINT_COLUMNS = ["step", "time", "displacement", "strain", "stress", "lateral_strain",
@@ -67,8 +68,9 @@ class MicroParameters:
         for name in ("E_b", "c_b", "tan_phi_b", "radius_multiplier"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"micro-parameter {name} must be > 0, got {getattr(self, name)}")
-        if not -1.0 < self.nu_b < 0.5:
-            raise ValueError(f"micro-parameter nu_b must lie in (-1, 0.5), got {self.nu_b}")
+        # the contact model (Hertz, whose Poisson's ratio is nu_b) needs 0 <= nu_b <= 0.5
+        if not 0.0 <= self.nu_b < 0.5:
+            raise ValueError(f"micro-parameter nu_b must lie in [0, 0.5), got {self.nu_b}")
         if self.damping < 0:
             raise ValueError(f"micro-parameter damping must be >= 0, got {self.damping}")
 
@@ -193,6 +195,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout, binary=binary)
     wall_time = time.perf_counter() - started
     checkpoints = read_checkpoints(folder / "checkpoints.txt")
+    check_run(checkpoints, stats["particles"], loading.platen_speed)
     macro = macro_properties(checkpoints)
     checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
     summary = {

@@ -168,3 +168,53 @@ def paper_vs_failcast(metrics_csv: str, verification_csv: str, summaries: list[s
     table = tables.paper_vs_failcast(pd.read_csv(metrics_csv), pd.read_csv(verification_csv),
                                      [json.loads(Path(s).read_text()) for s in summaries], config)
     tables.write_table(table, markdown, csv, "The paper's numbers beside failcast's")
+
+
+def benchmark_point(engine_record: str, calibration: str | None, point: str, benchmark: dict,
+                    rock: dict, sample: dict, loading: dict, table: str) -> None:
+    """The reference run, or the study's settings with one knob changed."""
+    from failcast import tradeoff
+
+    rock_id = benchmark["rock"]
+    settings = {"rocks": {rock_id: rock}, "sample": sample, "loading": loading}
+    base = json.loads(Path(calibration).read_text())["micro"] if calibration else rock["micro"]
+    study_sample = configuration.sample_of(settings, rock_id)
+    study_loading = configuration.loading_of(settings)
+    if point == "reference":
+        run_sample, run_loading = study_sample, configuration.loading_of(settings, **benchmark["reference"])
+    else:
+        knob, value = point.split("__")
+        run_sample, run_loading = tradeoff.point_settings(study_sample, study_loading, knob,
+                                                          float(value))
+    run_compression(Path(table).parent, run_sample, configuration.micro_of(settings, rock_id, **base),
+                    run_loading, binary=_engine_binary(engine_record),
+                    labels={"run": point, "rock": rock_id})
+
+
+def benchmark_summary(summaries: list[str], training: str, verification: str, benchmark: dict,
+                      loading: dict, outputs: dict) -> None:
+    from failcast import tables, tradeoff
+
+    loaded = {Path(s).parent.name: (json.loads(Path(s).read_text()),
+                                    pd.read_parquet(Path(s).parent / "checkpoints.parquet"))
+              for s in summaries}
+    reference, reference_table = loaded.pop("reference")
+    rows = []
+    for point, (summary, checkpoints) in loaded.items():
+        knob, value = point.split("__")
+        rows.append({"knob": knob, "value": float(value),
+                     "study_setting": loading.get(knob, 1.0) == float(value),
+                     **tradeoff.compare(summary, reference, checkpoints, reference_table)})
+    table = pd.DataFrame(rows).sort_values(["knob", "value"]).reset_index(drop=True)
+    tables.write_table(table, outputs["table"], outputs["csv"],
+                       f"Run time against error, {benchmark['rock']} (reference: "
+                       f"{reference['wall_time']:.1f} s, {reference['steps']} steps)")
+    tradeoff.pareto_figure(table, outputs["pareto"], benchmark["tolerance"])
+    recommended = tradeoff.recommend(table, benchmark["tolerance"])
+    write_text(Path(outputs["recommended"]), json.dumps(
+        {"tolerance": benchmark["tolerance"], "recommended": recommended,
+         "study_uses": {k: loading.get(k) for k in recommended}}, indent=2, default=float) + "\n")
+    curve = tradeoff.learning_curve(pd.read_parquet(training), pd.read_parquet(verification),
+                                    benchmark["runs_per_rock"], benchmark["checkpoint_strides"])
+    tables.write_table(curve, outputs["curve"], outputs["curve_csv"],
+                       "Verification R² against training runs per rock and checkpoint stride")

@@ -38,6 +38,19 @@ def simulation_inputs(wildcards):
     return inputs
 
 
+def benchmark_rock(wildcards):
+    """The swept rock's settings, with its calibrated micro-parameters if calibrated."""
+    rock = config["rocks"][config["benchmark"]["rock"]]
+    return {"geometry": rock["geometry"], "micro": rock["micro"]}
+
+
+def benchmark_inputs(wildcards):
+    inputs = {"engine": "results/engine/liggghts.json"}
+    if config["calibration"]["enabled"]:
+        inputs["calibration"] = f"results/calibration/{config['benchmark']['rock']}.json"
+    return inputs
+
+
 def rock_settings(wildcards):
     """The rock's geometry and micro-parameters: a change reruns only its runs."""
     rock = config["rocks"][RUNS[wildcards.run].rock]

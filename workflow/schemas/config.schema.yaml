@@ -28,7 +28,7 @@ definitions:
     required: [E_b, nu_b, c_b, tan_phi_b]
     properties:
       E_b: {type: number, exclusiveMinimum: 0, description: "bond Young's modulus (Pa)"}
-      nu_b: {type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5, description: "bond Poisson's ratio"}
+      nu_b: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "bond Poisson's ratio (also the contact model's)"}
       c_b: {type: number, exclusiveMinimum: 0, description: "bond cohesion (Pa)"}
       tan_phi_b: {type: number, exclusiveMinimum: 0, description: "tangent of the bond's internal friction angle"}
       radius_multiplier: {type: number, exclusiveMinimum: 0, default: 1.0, description: "bond radius / mean particle radius"}
@@ -164,3 +164,22 @@ properties:
           min_samples_leaf: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
       seed: {type: integer, minimum: 0, default: 0, description: "seed of splits and forests"}
       shap_samples: {type: integer, minimum: 1, default: 1000, description: "checkpoints explained by SHAP"}
+  benchmark:
+    description: "the run-time-versus-error benchmark (`snakemake benchmark`), not part of the study"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rock: {type: string, default: rock1, description: "the rock whose runs are swept"}
+      tolerance: {type: number, exclusiveMinimum: 0, default: 0.02, description: "E and UCS error a recommended setting may have"}
+      reference:
+        description: "the converged reference run: loading knobs at their most accurate values"
+        type: object
+        default: {dt_fraction: 0.1, platen_speed: 0.05, skin_fraction: 0.5, checkpoint_every: 1000}
+      knobs:
+        description: "knob -> values swept one at a time (loading keys, or radius_scale for the particle size)"
+        type: object
+        default: {dt_fraction: [0.2, 0.5, 1.0]}
+        additionalProperties: {type: array, minItems: 1, items: {type: number}}
+      runs_per_rock: {type: array, items: {type: integer, minimum: 1}, default: [2, 4, 6, 8, 10]}
+      checkpoint_strides: {type: array, items: {type: integer, minimum: 1}, default: [1, 2, 4]}

@@ -1,0 +1,130 @@
+"""Run time against error: sweeps of the settings that trade speed for accuracy.
+
+Every sweep point changes one knob of the study's loading (or the particle
+size) and is compared with a reference run whose knobs all sit at their most
+accurate values, made in the same invocation on the same sample.  Errors are
+relative differences of E, UCS, critical strain and failure time, and a
+feature error: the RMS difference of each feature's curve against strain
+(interpolated onto the reference's strains) over the reference curve's
+spread, averaged over the seven features.  The recommended setting of each
+knob is its fastest value with E and UCS within the tolerance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from failcast.simulation import FEATURES, Loading, Sample
+
+LOADING_KNOBS = ("dt_fraction", "platen_speed", "skin_fraction", "checkpoint_every")
+RESOLUTION = "radius_scale"  # multiplies r_min and r_max: coarser or finer samples
+PROPERTIES = ("youngs_modulus", "ucs", "critical_strain", "failure_time")
+
+
+def point_settings(sample: Sample, loading: Loading, knob: str, value: float) -> tuple[Sample, Loading]:
+    """The sample and loading of one sweep point."""
+    if knob == RESOLUTION:
+        return dataclasses.replace(sample, r_min=sample.r_min * value,
+                                   r_max=sample.r_max * value), loading
+    if knob not in LOADING_KNOBS:
+        raise ValueError(f"unknown knob {knob!r}; known: {', '.join((*LOADING_KNOBS, RESOLUTION))}")
+    cast = int if knob == "checkpoint_every" else float
+    return sample, dataclasses.replace(loading, **{knob: cast(value)})
+
+
+def feature_error(run: pd.DataFrame, reference: pd.DataFrame) -> float:
+    """Mean over features of the RMS curve difference against strain, over the reference spread."""
+    before_end = run.strain <= reference.strain.max()
+    errors = []
+    for feature in FEATURES:
+        expected = np.interp(run.strain[before_end], reference.strain, reference[feature])
+        spread = reference[feature].std()
+        difference = run[feature][before_end].to_numpy() - expected
+        errors.append(np.sqrt(np.mean(difference ** 2)) / spread if spread > 0 else 0.0)
+    return float(np.mean(errors))
+
+
+def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: pd.DataFrame) -> dict:
+    """One sweep point's cost and errors against the reference run."""
+    row = {"wall_time": point["wall_time"], "steps": point["steps"], "particles": point["particles"],
+           "speedup": reference["wall_time"] / point["wall_time"]}
+    for name in PROPERTIES:
+        row[f"{name}_error"] = abs(point[name] / reference[name] - 1)
+    row["feature_error"] = feature_error(table, reference_table)
+    return row
+
+
+def recommend(table: pd.DataFrame, tolerance: float) -> dict:
+    """Per knob, the fastest value whose E and UCS lie within ``tolerance`` of the reference."""
+    chosen = {}
+    for knob, rows in table.groupby("knob"):
+        good = rows[(rows.youngs_modulus_error <= tolerance) & (rows.ucs_error <= tolerance)]
+        if len(good):
+            best = good.sort_values("wall_time").iloc[0]
+            chosen[knob] = {"value": best["value"], "wall_time": best["wall_time"],
+                            "youngs_modulus_error": best["youngs_modulus_error"],
+                            "ucs_error": best["ucs_error"]}
+    return chosen
+
+
+def pareto_figure(table: pd.DataFrame, path: Path, tolerance: float) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from failcast.atomic import staged
+
+    figure, ax = plt.subplots(figsize=(7, 5))
+    for knob, rows in table.groupby("knob"):
+        rows = rows.sort_values("wall_time")
+        error = np.maximum(rows.youngs_modulus_error, rows.ucs_error) * 100
+        ax.plot(rows.wall_time, error, "o-", label=knob)
+        for _, row in rows.iterrows():
+            ax.annotate(f"{row['value']:g}", (row["wall_time"], max(row["youngs_modulus_error"],
+                        row["ucs_error"]) * 100), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+    ax.axhline(tolerance * 100, color="grey", linestyle="--", label=f"tolerance {tolerance:.0%}")
+    ax.set_xlabel("wall time of the run (s, one core)")
+    ax.set_ylabel("max(E error, UCS error) vs reference (%)")
+    ax.set_title("Run time against error, one knob at a time")
+    ax.legend(fontsize=8)
+    figure.tight_layout()
+    with staged(path) as scratch:
+        figure.savefig(scratch, format="png", dpi=130)
+    plt.close(figure)
+    return Path(path)
+
+
+def learning_curve(training: pd.DataFrame, verification: pd.DataFrame,
+                   runs_per_rock: list[int], strides: list[int], seed: int = 0) -> pd.DataFrame:
+    """R² on the verification runs of forests trained on fewer runs or sparser checkpoints.
+
+    A fixed forest (no grid search) keeps the comparison about the data alone.
+    """
+    from sklearn.ensemble import RandomForestRegressor
+    from sklearn.metrics import r2_score
+
+    from failcast.learning import TARGETS, add_targets
+
+    training, verification = add_targets(training), add_targets(verification)
+    rows = []
+    for count in runs_per_rock:
+        kept_runs = [run for _, runs in training.groupby("rock").run
+                     for run in sorted(runs.unique())[:count]]
+        for stride in strides:
+            subset = training[training.run.isin(kept_runs)]
+            subset = subset[subset.groupby("run").cumcount() % stride == 0]
+            row = {"runs_per_rock": count, "checkpoint_stride": stride, "rows": len(subset)}
+            for target in TARGETS:
+                forest = RandomForestRegressor(n_estimators=100, min_samples_leaf=2,
+                                               random_state=seed, n_jobs=1)
+                forest.fit(subset[FEATURES], subset[target])
+                row[f"{target}_r2"] = r2_score(verification[target],
+                                               forest.predict(verification[FEATURES]))
+            rows.append(row)
+    return pd.DataFrame(rows)

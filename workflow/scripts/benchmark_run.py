@@ -1,0 +1,10 @@
+"""Snakemake: one point of the run-time-versus-error sweep (or the reference)."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from failcast.workflow_steps import benchmark_point
+
+benchmark_point(snakemake.input.engine, snakemake.input.get("calibration"), snakemake.wildcards.point,
+                snakemake.params.benchmark, snakemake.params.rock, snakemake.params.sample,
+                snakemake.params.loading, snakemake.output.table)
