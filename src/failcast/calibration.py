@@ -2,11 +2,16 @@
 
 The paper's method, automated: E grows linearly with E_b (through the origin,
 as the engine's scaling test shows), UCS with c_b, while cohesion barely
-moves E.  Each iteration runs one compression and moves every knob by a
-secant step on its own property (the first step of E_b and c_b is the
-proportional one, of the Poisson knob a fixed nudge):
+moves E.  Each iteration runs one compression and moves every knob on its
+own property:
 
     E_b -> E,   c_b -> UCS,   nu_b -> Poisson's ratio.
+
+A knob takes the secant step through its last two runs (the paper's straight
+line through two runs) when that line rises as physics says it must; the
+first step, and any step whose line falls because another knob moved in the
+same iteration (raising nu_b lowers E by a few per cent), is proportional
+for E_b and c_b (the line through the origin) and a fixed nudge for nu_b.
 
 nu_b moves the macroscopic Poisson's ratio through the bond's shear to
 normal stiffness ratio k_s/k_n = 1/(2(1 + nu_b)): softer shear springs let
@@ -76,9 +81,12 @@ class Targets:
 
 
 def _secant(history: list[tuple[float, float]], target: float) -> float | None:
-    """Knob value where the line through the last two (knob, property) points hits target."""
+    """Knob value where the line through the last two (knob, property) points hits
+    target, if that line rises (each property grows with its knob)."""
+    if len(history) < 2:
+        return None
     (x0, y0), (x1, y1) = history[-2], history[-1]
-    if y1 == y0 or x1 == x0:
+    if x1 == x0 or (y1 - y0) / (x1 - x0) <= 0:
         return None
     return x1 + (target - y1) * (x1 - x0) / (y1 - y0)
 
@@ -90,17 +98,14 @@ def next_micro(micro: MicroParameters, history: dict[str, list[tuple[float, floa
     for prop, knob in KNOBS.items():
         points, target = history[prop], getattr(targets, prop)
         knob_value, value = points[-1]
-        guess = _secant(points, target) if len(points) >= 2 else None
-        if guess is None:
-            if knob == "nu_b":
-                guess = knob_value + (FIRST_NU_B_STEP if value < target else -FIRST_NU_B_STEP)
-            else:  # proportional: the property scales with its knob
-                guess = knob_value * target / value
+        guess = _secant(points, target)
         if knob == "nu_b":
-            guess = min(max(guess, NU_B_BOUNDS[0]), NU_B_BOUNDS[1])
-        else:  # a secant through noisy points must not jump by more than a factor 3
-            guess = min(max(guess, knob_value / 3), knob_value * 3)
-        changes[knob] = guess
+            if guess is None:
+                guess = knob_value + (FIRST_NU_B_STEP if value < target else -FIRST_NU_B_STEP)
+            changes[knob] = min(max(guess, NU_B_BOUNDS[0]), NU_B_BOUNDS[1])
+        else:  # proportional when no rising line; never more than a factor 3 at once
+            guess = knob_value * target / value if guess is None else guess
+            changes[knob] = min(max(guess, knob_value / 3), knob_value * 3)
     return dataclasses.replace(micro, **changes)
 
 
