@@ -124,12 +124,13 @@ learning:
 benchmark:
   rock: rock1
   tolerance: 0.02
-  reference: {dt_fraction: 0.1, platen_speed: 0.05, skin_fraction: 0.5, checkpoint_every: 1000}
+  reference: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 1000}
+  # values besides the study's own (the "study" point stands for those)
   knobs:
-    dt_fraction: [0.2, 0.35, 0.5, 0.7, 1.0]
-    platen_speed: [0.05, 0.1, 0.2, 0.4]
-    skin_fraction: [0.2, 0.5, 1.0]
-    checkpoint_every: [250, 500, 1000, 2000]
-    radius_scale: [0.8, 1.0, 1.25]
+    dt_fraction: [0.35, 0.7, 1.0]
+    platen_speed: [0.05, 0.2]
+    skin_fraction: [0.2, 1.0]
+    checkpoint_every: [500, 2000]
+    radius_scale: [0.8, 1.25]
   runs_per_rock: [2, 4, 6, 8, 10]
   checkpoint_strides: [1, 2, 4]

@@ -119,3 +119,11 @@ def test_an_interrupted_run_resumes_without_recomputing(tmp_path, liggghts):
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     for run, mtime in finished.items():
         assert (runs / run / "macro.json").stat().st_mtime_ns == mtime, run
+
+
+def test_the_report_holds_the_figures_with_captions(smoke):
+    made = snakemake(smoke, "--report", "report.html", timeout=600)
+    assert made.returncode == 0, made.stderr[-2000:]
+    html = (smoke / "report.html").read_text(errors="replace")
+    assert "stress_strain_rock1.png" in html
+    assert "Axial stress against axial strain" in html

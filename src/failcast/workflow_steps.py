@@ -182,6 +182,8 @@ def benchmark_point(engine_record: str, calibration: str | None, point: str, ben
     study_loading = configuration.loading_of(settings)
     if point == "reference":
         run_sample, run_loading = study_sample, configuration.loading_of(settings, **benchmark["reference"])
+    elif point == "study":
+        run_sample, run_loading = study_sample, study_loading
     else:
         knob, value = point.split("__")
         run_sample, run_loading = tradeoff.point_settings(study_sample, study_loading, knob,
@@ -199,12 +201,17 @@ def benchmark_summary(summaries: list[str], training: str, verification: str, be
                                     pd.read_parquet(Path(s).parent / "checkpoints.parquet"))
               for s in summaries}
     reference, reference_table = loaded.pop("reference")
+    study = loaded.pop("study")
     rows = []
     for point, (summary, checkpoints) in loaded.items():
         knob, value = point.split("__")
-        rows.append({"knob": knob, "value": float(value),
-                     "study_setting": loading.get(knob, 1.0) == float(value),
+        rows.append({"knob": knob, "value": float(value), "study_setting": False,
                      **tradeoff.compare(summary, reference, checkpoints, reference_table)})
+    study_loading = configuration.loading_of({"loading": loading})
+    for knob in benchmark["knobs"]:  # the study's own value of every knob: one shared run
+        value = getattr(study_loading, knob) if hasattr(study_loading, knob) else 1.0
+        rows.append({"knob": knob, "value": float(value), "study_setting": True,
+                     **tradeoff.compare(study[0], reference, study[1], reference_table)})
     table = pd.DataFrame(rows).sort_values(["knob", "value"]).reset_index(drop=True)
     tables.write_table(table, outputs["table"], outputs["csv"],
                        f"Run time against error, {benchmark['rock']} (reference: "
@@ -213,7 +220,8 @@ def benchmark_summary(summaries: list[str], training: str, verification: str, be
     recommended = tradeoff.recommend(table, benchmark["tolerance"])
     write_text(Path(outputs["recommended"]), json.dumps(
         {"tolerance": benchmark["tolerance"], "recommended": recommended,
-         "study_uses": {k: loading.get(k) for k in recommended}}, indent=2, default=float) + "\n")
+         "study_uses": {k: getattr(study_loading, k, 1.0) for k in recommended}},
+        indent=2, default=float) + "\n")
     curve = tradeoff.learning_curve(pd.read_parquet(training), pd.read_parquet(verification),
                                     benchmark["runs_per_rock"], benchmark["checkpoint_strides"])
     tables.write_table(curve, outputs["curve"], outputs["curve_csv"],

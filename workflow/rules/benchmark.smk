@@ -3,7 +3,7 @@
 # checkpoints. Not part of the study (rule all).
 
 BENCHMARK = config["benchmark"]
-BENCHMARK_POINTS = ["reference"] + [
+BENCHMARK_POINTS = ["reference", "study"] + [
     f"{knob}__{value}" for knob, values in BENCHMARK["knobs"].items() for value in values
 ]
 

@@ -175,9 +175,9 @@ properties:
       reference:
         description: "the converged reference run: loading knobs at their most accurate values"
         type: object
-        default: {dt_fraction: 0.1, platen_speed: 0.05, skin_fraction: 0.5, checkpoint_every: 1000}
+        default: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 1000}
       knobs:
-        description: "knob -> values swept one at a time (loading keys, or radius_scale for the particle size)"
+        description: "knob -> values swept one at a time besides the study's own (loading keys, or radius_scale for the particle size)"
         type: object
         default: {dt_fraction: [0.2, 0.5, 1.0]}
         additionalProperties: {type: array, minItems: 1, items: {type: number}}
