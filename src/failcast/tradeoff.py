@@ -7,7 +7,8 @@ relative differences of E, UCS, critical strain and failure time, and a
 feature error: the RMS difference of each feature's curve against strain
 (interpolated onto the reference's strains) over the reference curve's
 spread, averaged over the seven features.  The recommended setting of each
-knob is its fastest value with E and UCS within the tolerance.
+numerical knob (time step, skin) is its fastest value with E and UCS within
+the tolerance.
 """
 
 from __future__ import annotations
@@ -58,10 +59,18 @@ def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: 
     return row
 
 
+# Knobs that only change how the model is integrated.  Platen speed, checkpoint
+# interval and particle size define the experiment (time to failure in ms,
+# the paper's checkpoint every 1000 steps, the sample): they are measured and
+# reported, not recommended away.
+NUMERICAL_KNOBS = ("dt_fraction", "skin_fraction")
+
+
 def recommend(table: pd.DataFrame, tolerance: float) -> dict:
-    """Per knob, the fastest value whose E and UCS lie within ``tolerance`` of the reference."""
+    """Per numerical knob, the fastest value whose E and UCS lie within ``tolerance``
+    of the reference."""
     chosen = {}
-    for knob, rows in table.groupby("knob"):
+    for knob, rows in table[table.knob.isin(NUMERICAL_KNOBS)].groupby("knob"):
         good = rows[(rows.youngs_modulus_error <= tolerance) & (rows.ucs_error <= tolerance)]
         if len(good):
             best = good.sort_values("wall_time").iloc[0]
