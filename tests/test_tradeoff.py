@@ -1,0 +1,48 @@
+"""The run-time-versus-error bookkeeping on tables whose answer is known."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from failcast.simulation import FEATURES, Loading
+from failcast.tradeoff import feature_error, point_settings, recommend
+from small_rock import SMALL_CYLINDER
+
+
+def sweep_table():
+    rows = [("dt_fraction", 0.5, 40.0, 0.001, 0.015), ("dt_fraction", 0.7, 30.0, 0.001, 0.011),
+            ("dt_fraction", 1.0, 24.0, 0.001, 0.038), ("skin_fraction", 0.2, 39.0, 0.0, 0.01),
+            ("platen_speed", 0.2, 20.0, 0.0, 0.007)]
+    return pd.DataFrame(rows, columns=["knob", "value", "wall_time", "youngs_modulus_error",
+                                       "ucs_error"])
+
+
+def test_recommends_the_fastest_numerical_setting_within_tolerance():
+    chosen = recommend(sweep_table(), tolerance=0.02)
+    assert chosen["dt_fraction"]["value"] == 0.7  # 1.0 is faster but misses UCS
+    assert chosen["skin_fraction"]["value"] == 0.2
+    assert "platen_speed" not in chosen  # it defines the experiment: reported, not chosen
+
+
+def curves(shift=0.0):
+    strain = np.linspace(0, 0.005, 40)
+    table = pd.DataFrame({"strain": strain})
+    for k, feature in enumerate(FEATURES):
+        table[feature] = np.sin(strain * 1000 + k) + shift
+    return table
+
+
+def test_feature_error_is_zero_for_the_same_curves_and_grows_with_a_shift():
+    assert feature_error(curves(), curves()) == pytest.approx(0.0, abs=1e-12)
+    assert feature_error(curves(0.5), curves()) > feature_error(curves(0.1), curves()) > 0
+
+
+def test_sweep_points_change_one_knob():
+    sample, loading = point_settings(SMALL_CYLINDER, Loading(), "dt_fraction", 0.7)
+    assert loading.dt_fraction == 0.7 and sample == SMALL_CYLINDER
+    coarser, _ = point_settings(SMALL_CYLINDER, Loading(), "radius_scale", 1.25)
+    assert coarser.r_max == pytest.approx(1.25 * SMALL_CYLINDER.r_max)
+    with pytest.raises(ValueError, match="unknown knob"):
+        point_settings(SMALL_CYLINDER, Loading(), "gravity", 1.0)
