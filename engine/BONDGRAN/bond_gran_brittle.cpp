@@ -101,7 +101,6 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   dt_safety = 1.0;
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
-  nbroken_run = 0;
   rebuild_fix = NULL;
 }
 
@@ -235,7 +234,6 @@ void BondGranBrittle::init_style()
   }
   rebuild_fix = modify->fix[modify->find_fix(REBUILD_FIX_ID)];
   check_pending = true;
-  nbroken_run = 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -483,10 +481,7 @@ void BondGranBrittle::compute(int eflag, int vflag)
   int nbroken_step = nbroken_local;
   if (comm->nprocs > 1)
     MPI_Allreduce(&nbroken_local,&nbroken_step,1,MPI_INT,MPI_SUM,world);
-  if (nbroken_step > 0) {
-    nbroken_run += nbroken_step;
-    rebuild_fix->next_reneighbor = update->ntimestep + 1;
-  }
+  if (nbroken_step > 0) rebuild_fix->next_reneighbor = update->ntimestep + 1;
 }
 
 /* ----------------------------------------------------------------------

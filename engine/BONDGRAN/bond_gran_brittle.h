@@ -54,7 +54,6 @@ class BondGranBrittle : public Bond {
   double critical_timestep() const { return dt_critical; }
   // elastic energy of this processor's share of the intact bonds, now
   double elastic_energy() const;
-  bigint broken_this_run() const { return nbroken_run; }
 
  private:
   // per bond type
@@ -65,7 +64,6 @@ class BondGranBrittle : public Bond {
   double dt_safety;        // largest allowed dt / critical dt
   double dt_critical;      // of the current bond network, set each run
   bool check_pending;      // compute the critical step at the next evaluation
-  bigint nbroken_run;      // bonds broken since the run began (all procs)
   class Fix *rebuild_fix;  // forces a neighbor rebuild after a break
 
   void allocate();

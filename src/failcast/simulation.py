@@ -125,7 +125,6 @@ def build_sample(sample: Sample, data_file: Path) -> dict:
         "solid_fraction": packed.solid_fraction(),
         "coordination_number": packing.coordination_number(len(packed.radii), bonds),
         "max_bonds_per_particle": int(degree.max()),
-        "smallest_mass": float(4 / 3 * math.pi * packed.radii.min() ** 3 * sample.density),
     }
 
 
