@@ -1,6 +1,5 @@
-# `snakemake --cores 2` picks this profile up by default (workflow/profiles is
-# not used: this profile sits at profiles/default and is found through
-# SNAKEMAKE_PROFILE or `--profile profiles/default`).
+# Snakemake picks this profile up by itself (its default workflow profile is
+# profiles/default): the main job is `snakemake --cores 2`.
 cores: 2
 printshellcmds: true
 keep-going: false
