@@ -24,12 +24,21 @@ def _engine_binary(engine_record: str) -> str:
     return json.loads(Path(engine_record).read_text())["binary"]
 
 
+def _one_rock_config(rock_id: str, rock: dict, sample: dict, loading: dict) -> dict:
+    """A config holding just the rules' pieces, for the config module's builders."""
+    return {"rocks": {rock_id: rock}, "sample": sample, "loading": loading}
+
+
+def _base_micro(calibration: str | None, rock: dict) -> dict:
+    """The rock's calibrated micro-parameters, or the config's when not calibrated."""
+    return json.loads(Path(calibration).read_text())["micro"] if calibration else rock["micro"]
+
+
 def simulate_run(engine_record: str, calibration: str | None, spec: RunSpec, rock: dict,
                  sample: dict, loading: dict, table: str, *, ranks: int, launcher: str) -> None:
     """One run of the plan, around the rock's calibrated micro-parameters if given."""
-    settings = {"rocks": {spec.rock: rock}, "sample": sample, "loading": loading}
-    base = json.loads(Path(calibration).read_text())["micro"] if calibration else rock["micro"]
-    micro = spec.micro(base)
+    settings = _one_rock_config(spec.rock, rock, sample, loading)
+    micro = spec.micro(_base_micro(calibration, rock))
     run_compression(
         Path(table).parent,
         configuration.sample_of(settings, spec.rock, seed=spec.seed),
@@ -44,7 +53,7 @@ def calibrate_rock(engine_record: str, rock_id: str, rock: dict, calibration: di
     """Calibrate from the config's micro-parameters; the report lands beside the output."""
     from failcast.calibration import Targets, calibrate
 
-    settings = {"rocks": {rock_id: rock}, "sample": sample, "loading": loading}
+    settings = _one_rock_config(rock_id, rock, sample, loading)
     targets = Targets.middle_of(rock["laboratory"],
                                 relative_tolerance=calibration["relative_tolerance"],
                                 poisson_tolerance=calibration["poisson_tolerance"],
@@ -176,8 +185,8 @@ def benchmark_point(engine_record: str, calibration: str | None, point: str, ben
     from failcast import tradeoff
 
     rock_id = benchmark["rock"]
-    settings = {"rocks": {rock_id: rock}, "sample": sample, "loading": loading}
-    base = json.loads(Path(calibration).read_text())["micro"] if calibration else rock["micro"]
+    settings = _one_rock_config(rock_id, rock, sample, loading)
+    base = _base_micro(calibration, rock)
     study_sample = configuration.sample_of(settings, rock_id)
     study_loading = configuration.loading_of(settings)
     if point == "reference":

@@ -30,31 +30,34 @@ def run_spec(wildcards):
     return RUNS[wildcards.run]
 
 
-def simulation_inputs(wildcards):
+def _engine_and_calibration(rock):
     """The engine, and the rock's calibration when the study calibrates."""
     inputs = {"engine": "results/engine/liggghts.json"}
     if config["calibration"]["enabled"]:
-        inputs["calibration"] = f"results/calibration/{RUNS[wildcards.run].rock}.json"
+        inputs["calibration"] = f"results/calibration/{rock}.json"
     return inputs
 
 
-def benchmark_rock(wildcards):
-    """The swept rock's settings, with its calibrated micro-parameters if calibrated."""
-    rock = config["rocks"][config["benchmark"]["rock"]]
-    return {"geometry": rock["geometry"], "micro": rock["micro"]}
+def _simulated_rock(rock):
+    """What a simulation takes from a rock's config: a change reruns only its runs."""
+    settings = config["rocks"][rock]
+    return {"geometry": settings["geometry"], "micro": settings["micro"]}
 
 
-def benchmark_inputs(wildcards):
-    inputs = {"engine": "results/engine/liggghts.json"}
-    if config["calibration"]["enabled"]:
-        inputs["calibration"] = f"results/calibration/{config['benchmark']['rock']}.json"
-    return inputs
+def simulation_inputs(wildcards):
+    return _engine_and_calibration(RUNS[wildcards.run].rock)
 
 
 def rock_settings(wildcards):
-    """The rock's geometry and micro-parameters: a change reruns only its runs."""
-    rock = config["rocks"][RUNS[wildcards.run].rock]
-    return {"geometry": rock["geometry"], "micro": rock["micro"]}
+    return _simulated_rock(RUNS[wildcards.run].rock)
+
+
+def benchmark_inputs(wildcards):
+    return _engine_and_calibration(config["benchmark"]["rock"])
+
+
+def benchmark_rock(wildcards):
+    return _simulated_rock(config["benchmark"]["rock"])
 
 
 def rock_config(wildcards):
