@@ -94,20 +94,34 @@ def test_a_second_invocation_has_nothing_to_do(smoke):
     assert "Nothing to be done" in again.stdout + again.stderr
 
 
+def finished_runs(snakemake_log: Path) -> set[str]:
+    """Runs Snakemake has reported finished (and so recorded as complete)."""
+    run_of_job, finished, jobid = {}, set(), None
+    for line in snakemake_log.read_text().splitlines():
+        line = line.strip()
+        if line.startswith("jobid: "):
+            jobid = line.split()[1]
+        elif line.startswith("wildcards: run=") and jobid is not None:
+            run_of_job[jobid] = line.split("=", 1)[1]
+        elif line.startswith("Finished jobid: ") and "(Rule: simulate)" in line:
+            finished.add(run_of_job[line.split()[2]])
+    return finished
+
+
 def test_an_interrupted_run_resumes_without_recomputing(tmp_path, liggghts):
     workdir = tmp_path / "interrupted"
-    process = subprocess.Popen(
-        ["snakemake", "--profile", str(REPO / "profiles" / "smoke"), "--directory",
-         str(workdir), "--cores", "1"], cwd=REPO, stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL, start_new_session=True)
+    snakemake_log = tmp_path / "snakemake.log"
+    with snakemake_log.open("w") as log:
+        process = subprocess.Popen(
+            ["snakemake", "--profile", str(REPO / "profiles" / "smoke"), "--directory",
+             str(workdir), "--cores", "1"], cwd=REPO, stdout=log, stderr=subprocess.STDOUT,
+            start_new_session=True)
     runs = workdir / "results" / "runs"
     deadline = time.time() + 600
-    while time.time() < deadline and len(list(runs.glob("*/macro.json"))) < 2:
+    while time.time() < deadline and len(finished_runs(snakemake_log)) < 2:
         time.sleep(0.5)
-    # runs whose results exist now; Snakemake registers a job as done just
-    # after its script returns, so give it a moment before the interruption
-    finished = {p.parent.name: p.stat().st_mtime_ns for p in runs.glob("*/macro.json")}
-    time.sleep(3)
+    finished = {run: (runs / run / "macro.json").stat().st_mtime_ns
+                for run in finished_runs(snakemake_log)}
     os.killpg(process.pid, signal.SIGINT)  # as Ctrl-C does
     process.wait(timeout=120)
     assert len(finished) >= 2
