@@ -107,9 +107,11 @@ sample:
 loading:
   platen_speed: 0.1
   ramp_steps: 2000
-  dt_fraction: 0.5   # measured: E, UCS within 0.1 % of dt_fraction 0.2 on rock 1
+  dt_fraction: 0.7   # the benchmark's recommendation (results/benchmark/recommended.json)
   dt_safety: 1.0     # runs stayed stable to 1.4x the critical estimate, broke down at 2x
   checkpoint_every: 1000
+  skin_fraction: 0.5 # neighbor skin / r_min
+  contact_delay: 10  # steps from a break to its pair's contact (one rebuild per burst)
   stop_fraction: 0.6
   bond_damping: 0.05
 
@@ -127,10 +129,12 @@ benchmark:
   reference: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 1000}
   # values besides the study's own (the "study" point stands for those)
   knobs:
-    dt_fraction: [0.35, 0.7, 1.0]
+    dt_fraction: [0.35, 0.5, 1.0]
     platen_speed: [0.05, 0.2]
     skin_fraction: [0.2, 1.0]
+    contact_delay: [1, 50]
     checkpoint_every: [500, 2000]
     radius_scale: [0.8, 1.25]
+  seeds: [1, 2, 3]   # packings; each point's error is its mean over them
   runs_per_rock: [2, 4, 6, 8, 10]
   checkpoint_strides: [1, 2, 4]

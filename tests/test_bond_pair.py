@@ -81,6 +81,8 @@ class PairDeck:
     bond: Bond
     loading: list[str] = field(default_factory=list)
     dt_fraction: float = 0.01
+    style_options: str = ""  # extra bond_style keywords
+    overlap: float = 0.0  # the spheres' overlap when bonded (rest length r1 + r2 - overlap)
 
     @property
     def dt(self):
@@ -104,7 +106,7 @@ class PairDeck:
             "fix m2 all property/global poissonsRatio peratomtype 0.25",
             "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
             f"fix m4 all property/global coefficientFriction peratomtypepair 1 {b.friction}",
-            f"bond_style gran/brittle bending_factor {b.bending_factor}",
+            f"bond_style gran/brittle bending_factor {b.bending_factor} {self.style_options}",
             f"bond_coeff 1 {b.E} {b.nu} {b.cohesion} {b.tan_phi}",
             f"timestep {self.dt!r}",
             "group one id 1",
@@ -121,7 +123,7 @@ class PairDeck:
     def run(self, folder):
         b = self.bond
         spheres = BondedSpheres(
-            positions=np.array([[0.0, 0.0, 0.0], [b.L0, 0.0, 0.0]]),
+            positions=np.array([[0.0, 0.0, 0.0], [b.L0 - self.overlap, 0.0, 0.0]]),
             radii=np.array([b.r1, b.r2]), density=b.density, bonds=np.array([[0, 1]]),
             box=((-0.01, 0.01), (-0.01, 0.01), (-0.01, 0.01)))
         write_data_file(folder / "pair.data", spheres)
@@ -264,6 +266,29 @@ def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts):
     assert normal < 0.0  # repulsion: particle 1 is pushed away from particle 2
     # sliding contact: the tangential force sits at the Coulomb limit
     assert tangential == pytest.approx(bond.friction * abs(normal), rel=1e-3)
+
+
+@pytest.mark.parametrize("contact_delay", [1, 5])
+def test_a_broken_pair_meets_by_contact_after_the_contact_delay(tmp_path, liggghts, contact_delay):
+    # bonded while overlapping, then stretched past the tensile strength by
+    # less than the overlap: the bond breaks with the spheres still pressed together
+    bond = Bond(cohesion=2.0e6, tan_phi=1.0)
+    critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
+    deck = PairDeck(bond, style_options=f"contact_delay {contact_delay}",
+                    overlap=4 * critical_stretch)
+    deck.loading = [f"displace_atoms two move {2 * critical_stretch!r} 0 0", "run 8"]
+    frames, thermo = deck.run(tmp_path)
+    assert thermo["bb[1]"].iloc[-1] == 1  # broke in the run's set-up, at step 0
+    push_on_two = [frames[step].loc[2, "fx"] for step in range(1, 9)]
+    # no interaction until the neighbor rebuild contact_delay steps later,
+    # then the contact's repulsion (sphere 2 sits on the +x side)
+    assert push_on_two[:contact_delay - 1] == [0.0] * (contact_delay - 1)
+    assert all(force > 0.0 for force in push_on_two[contact_delay - 1:])
+
+
+def test_contact_delay_below_one_step_is_refused(tmp_path, liggghts):
+    with pytest.raises(EngineError, match="contact_delay must be >= 1"):
+        PairDeck(Bond(), style_options="contact_delay 0").run(tmp_path)
 
 
 def test_time_step_above_the_safe_fraction_stops_with_a_clear_error(tmp_path, liggghts):

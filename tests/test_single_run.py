@@ -43,7 +43,9 @@ def test_run_writes_its_table_and_summary(reference):
         assert np.isfinite(summary[key])
     assert 0.0 < summary["poisson_ratio"] < 0.5
     # the time step is the stated fraction of the engine's critical step
-    assert summary["loading"]["dt_fraction"] == 0.5
+    log = (folder / "in.compression.log").read_text()
+    critical = float(log.split("failcast: critical time step ")[1].split()[0])
+    assert summary["time_step"] == pytest.approx(SMALL_LOADING.dt_fraction * critical, rel=1e-9)
     assert not list(folder.glob(".*partial"))
 
 

@@ -51,8 +51,9 @@ def test_time_step_past_the_guard_is_refused(tmp_path, liggghts):
 
 
 def test_blow_up_past_the_guard_is_caught_not_silent(tmp_path, liggghts):
-    # with the guard lifted, twice the critical step breaks down: the run is rejected
-    with pytest.raises(UnphysicalRun, match="before failure"):
+    # with the guard lifted, 2.5 times the critical step breaks down: the
+    # integrator makes energy, and the run is rejected
+    with pytest.raises(UnphysicalRun, match="exceeds the .* work the platens did"):
         compress(tmp_path, dt_fraction=2.5, dt_safety=5.0)
     assert not (tmp_path / "macro.json").exists()
 

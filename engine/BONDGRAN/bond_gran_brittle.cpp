@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <vector>
 #include "bond_gran_brittle.h"
 #include "bond_gran_exclusion.h"
 #include "atom.h"
@@ -43,7 +44,7 @@ inline void cross3(const double *a, const double *b, double *out)
 /* A vector stored perpendicular to the bond axis (shear force, bending
    moment) follows the pair: spin it with the pair's mean rotation about the
    axis, then drop what now points along the new axis, keeping its length. */
-void carry_into_frame(double *vec, const double *axis, double spin_angle)
+inline void carry_into_frame(double *vec, const double *axis, double spin_angle)
 {
   const double length_sq = dot3(vec,vec);
   if (length_sq == 0.0) return;
@@ -91,6 +92,17 @@ inline double spring_energy(const BondSprings &k, double stretch, const double *
 
 }  // namespace
 
+/* What the force loop needs of one bond that does not change while the bond
+   lives: its springs, dashpots and strength factors.  Worked out once per
+   bond-list entry (see bond_terms) instead of at every step, which saves the
+   loop a dozen divisions and square roots per bond. */
+struct BondGranBrittle::BondTerms {
+  double k_normal, k_shear, k_twist, k_bend;
+  double per_area, radius_per_inertia, radius_per_polar;  // sigma, tau from forces
+  double tensile_strength;                                 // c_b / tan_phi_b
+  double damp_normal, damp_shear, damp_twist, damp_bend;   // dashpot coefficients
+};
+
 /* ---------------------------------------------------------------------- */
 
 BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
@@ -99,9 +111,11 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   bending_factor = 0.5;
   lever_midpoint = 0;
   dt_safety = 1.0;
+  contact_delay = 1;
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
   rebuild_fix = NULL;
+  terms_build = -1;
 }
 
 BondGranBrittle::~BondGranBrittle()
@@ -150,6 +164,10 @@ void BondGranBrittle::settings(int narg, char **arg)
       dt_safety = force->numeric(FLERR,arg[iarg+1]);
       if (dt_safety <= 0.0)
         error->all(FLERR,"bond_style gran/brittle: dt_safety must be > 0");
+    } else if (strcmp(arg[iarg],"contact_delay") == 0) {
+      contact_delay = force->inumeric(FLERR,arg[iarg+1]);
+      if (contact_delay < 1)
+        error->all(FLERR,"bond_style gran/brittle: contact_delay must be >= 1 (steps)");
     } else {
       char msg[256];
       snprintf(msg,sizeof(msg),"bond_style gran/brittle: unknown keyword '%s'",arg[iarg]);
@@ -211,6 +229,7 @@ void BondGranBrittle::coeff(int narg, char **arg)
     damping[i] = beta;
     setflag[i] = 1;
   }
+  terms_build = -1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -234,6 +253,40 @@ void BondGranBrittle::init_style()
   }
   rebuild_fix = modify->fix[modify->find_fix(REBUILD_FIX_ID)];
   check_pending = true;
+  terms_build = -1;
+}
+
+/* ----------------------------------------------------------------------
+   constant terms of the bond between a and b, of the given type and rest
+   length
+------------------------------------------------------------------------- */
+
+BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
+                                                       double length0) const
+{
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
+                      radius[a],radius[b],length0);
+  BondTerms terms;
+  terms.k_normal = k.normal;
+  terms.k_shear = k.shear;
+  terms.k_twist = k.twist;
+  terms.k_bend = k.bend;
+  terms.per_area = 1.0/k.area;
+  terms.radius_per_inertia = k.radius/k.inertia;
+  terms.radius_per_polar = k.radius/k.polar;
+  terms.tensile_strength = cohesion[type]/tan_friction[type];
+  // a fraction of critical damping of the pair's reduced mass and inertia
+  const double beta = damping[type];
+  const double mass = rmass[a]*rmass[b]/(rmass[a] + rmass[b]);
+  const double inertia_a = 0.4*rmass[a]*radius[a]*radius[a];
+  const double inertia_b = 0.4*rmass[b]*radius[b]*radius[b];
+  const double inertia = inertia_a*inertia_b/(inertia_a + inertia_b);
+  terms.damp_normal = 2.0*beta*sqrt(mass*k.normal);
+  terms.damp_shear = 2.0*beta*sqrt(mass*k.shear);
+  terms.damp_twist = 2.0*beta*sqrt(inertia*k.twist);
+  terms.damp_bend = 2.0*beta*sqrt(inertia*bending_factor*k.bend);
+  return terms;
 }
 
 /* ----------------------------------------------------------------------
@@ -328,7 +381,6 @@ void BondGranBrittle::compute(int eflag, int vflag)
   double **f = atom->f;
   double **torque = atom->torque;
   double *radius = atom->radius;
-  double *rmass = atom->rmass;
   int *tag = atom->tag;
   double ***bond_hist = atom->bond_hist;
   const int nlocal = atom->nlocal;
@@ -337,6 +389,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
   // a run's setup evaluates forces at a step already integrated: it must not
   // add a second increment to the springs (as LIGGGHTS' contact history)
   const double dt = update->setupflag ? 0.0 : update->dt;
+
+  // a new bond list (or new coefficients) needs new constant terms
+  if (terms_build != neighbor->ncalls || (int) terms.size() != nbondlist) {
+    terms.resize(nbondlist);
+    terms_ready.assign(nbondlist,0);
+    terms_build = neighbor->ncalls;
+  }
 
   int nbroken_local = 0;
 
@@ -355,7 +414,8 @@ void BondGranBrittle::compute(int eflag, int vflag)
     double axis[3] = {x[b][0]-x[a][0], x[b][1]-x[a][1], x[b][2]-x[a][2]};
     const double length = sqrt(dot3(axis,axis));
     if (length <= 0.0) error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    for (int k = 0; k < 3; k++) axis[k] /= length;
+    const double inverse_length = 1.0/length;
+    for (int c = 0; c < 3; c++) axis[c] *= inverse_length;
 
     // the copy kept current: the lower-tag atom's when both are here (see
     // current_history); slot2 is the bond's slot in i2's list, if i2 is local
@@ -377,8 +437,11 @@ void BondGranBrittle::compute(int eflag, int vflag)
       hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] = slot2;
       if (twin) memcpy(twin,hist,sizeof(double)*NHISTORY);
     }
-    const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
-                        radius[a],radius[b],hist[LENGTH0]);
+    if (!terms_ready[n]) {
+      terms[n] = bond_terms(type,a,b,hist[LENGTH0]);
+      terms_ready[n] = 1;
+    }
+    const BondTerms &k = terms[n];
 
     // relative motion of b against a at the points where the shear force acts
     const double lever_a = lever_midpoint ? 0.5*length : radius[a];
@@ -407,18 +470,19 @@ void BondGranBrittle::compute(int eflag, int vflag)
     carry_into_frame(shear,axis,pair_spin);
     carry_into_frame(bend,axis,pair_spin);
     for (int c = 0; c < 3; c++) {
-      shear[c] -= k.shear*slip_t[c]*dt;
-      bend[c] -= k.bend*spin_t[c]*dt;
+      shear[c] -= k.k_shear*slip_t[c]*dt;
+      bend[c] -= k.k_bend*spin_t[c]*dt;
     }
-    hist[TWIST] -= k.twist*spin_n*dt;
+    hist[TWIST] -= k.k_twist*spin_n*dt;
 
     const double stretch = length - hist[LENGTH0];
-    const double normal_force = k.normal*stretch;          // tension positive
+    const double normal_force = k.k_normal*stretch;          // tension positive
     const double bend_applied = bending_factor*sqrt(dot3(bend,bend));
-    const double sigma = normal_force/k.area + bend_applied*k.radius/k.inertia;
-    const double tau = sqrt(dot3(shear,shear))/k.area + fabs(hist[TWIST])*k.radius/k.polar;
-    const double c_b = cohesion[type], tan_phi = tan_friction[type];
-    const bool breaks = sigma >= c_b/tan_phi || tau >= c_b - sigma*tan_phi;
+    const double sigma = normal_force*k.per_area + bend_applied*k.radius_per_inertia;
+    const double tau = sqrt(dot3(shear,shear))*k.per_area
+                       + fabs(hist[TWIST])*k.radius_per_polar;
+    const bool breaks = sigma >= k.tensile_strength
+                        || tau >= cohesion[type] - sigma*tan_friction[type];
 
     if (breaks) {
       for (int c = SHEAR; c <= BEND+2; c++) hist[c] = 0.0;  // slots and rest length stay
@@ -435,23 +499,11 @@ void BondGranBrittle::compute(int eflag, int vflag)
       if (i2 < nlocal || i1 == a) nbroken_local++;
     } else {
       double force_b[3], moment_b[3], shear_total[3];
-      const double beta = damping[type];
-      double damp_n = 0.0, damp_t = 0.0, damp_twist = 0.0, damp_bend = 0.0;
-      if (beta > 0.0) {
-        const double mass = rmass[a]*rmass[b]/(rmass[a] + rmass[b]);
-        const double inertia_a = 0.4*rmass[a]*radius[a]*radius[a];
-        const double inertia_b = 0.4*rmass[b]*radius[b]*radius[b];
-        const double inertia = inertia_a*inertia_b/(inertia_a + inertia_b);
-        damp_n = 2.0*beta*sqrt(mass*k.normal);
-        damp_t = 2.0*beta*sqrt(mass*k.shear);
-        damp_twist = 2.0*beta*sqrt(inertia*k.twist);
-        damp_bend = 2.0*beta*sqrt(inertia*bending_factor*k.bend);
-      }
       for (int c = 0; c < 3; c++) {
-        shear_total[c] = shear[c] - damp_t*slip_t[c];
-        force_b[c] = (-normal_force - damp_n*slip_n)*axis[c] + shear_total[c];
-        moment_b[c] = (hist[TWIST] - damp_twist*spin_n)*axis[c]
-                      + bending_factor*bend[c] - damp_bend*spin_t[c];
+        shear_total[c] = shear[c] - k.damp_shear*slip_t[c];
+        force_b[c] = (-normal_force - k.damp_normal*slip_n)*axis[c] + shear_total[c];
+        moment_b[c] = (hist[TWIST] - k.damp_twist*spin_n)*axis[c]
+                      + bending_factor*bend[c] - k.damp_bend*spin_t[c];
       }
       // the shear force acts at each particle's lever arm along the axis
       double arm_torque[3];
@@ -469,7 +521,9 @@ void BondGranBrittle::compute(int eflag, int vflag)
         }
       }
       if (evflag) {
-        const double ebond = spring_energy(k,stretch,hist,bending_factor);
+        const BondSprings springs(youngs[type],poisson[type],radius_multiplier[type],
+                                  radius[a],radius[b],hist[LENGTH0]);
+        const double ebond = spring_energy(springs,stretch,hist,bending_factor);
         const double fbond = -normal_force/length;
         ev_tally(a,b,nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
       }
@@ -477,11 +531,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
 
   }
 
-  // a broken pair joins the contact model at the next step's neighbor build
+  // a broken pair joins the contact model at a neighbor build at most
+  // contact_delay steps later; breaks meanwhile wait for the same build
   int nbroken_step = nbroken_local;
   if (comm->nprocs > 1)
     MPI_Allreduce(&nbroken_local,&nbroken_step,1,MPI_INT,MPI_SUM,world);
-  if (nbroken_step > 0) rebuild_fix->next_reneighbor = update->ntimestep + 1;
+  if (nbroken_step > 0 && rebuild_fix->next_reneighbor <= update->ntimestep)
+    rebuild_fix->next_reneighbor = update->ntimestep + contact_delay;
 }
 
 /* ----------------------------------------------------------------------
@@ -531,6 +587,7 @@ void BondGranBrittle::write_restart(FILE *fp)
   fwrite(&bending_factor,sizeof(double),1,fp);
   fwrite(&dt_safety,sizeof(double),1,fp);
   fwrite(&lever_midpoint,sizeof(int),1,fp);
+  fwrite(&contact_delay,sizeof(int),1,fp);
 }
 
 void BondGranBrittle::read_restart(FILE *fp)
@@ -544,12 +601,14 @@ void BondGranBrittle::read_restart(FILE *fp)
     got += fread(&bending_factor,sizeof(double),1,fp);
     got += fread(&dt_safety,sizeof(double),1,fp);
     got += fread(&lever_midpoint,sizeof(int),1,fp);
-    if (got != (size_t) (6*n + 3)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
+    got += fread(&contact_delay,sizeof(int),1,fp);
+    if (got != (size_t) (6*n + 4)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
   }
   for (int a = 0; a < 6; a++) MPI_Bcast(&arrays[a][1],n,MPI_DOUBLE,0,world);
   MPI_Bcast(&bending_factor,1,MPI_DOUBLE,0,world);
   MPI_Bcast(&dt_safety,1,MPI_DOUBLE,0,world);
   MPI_Bcast(&lever_midpoint,1,MPI_INT,0,world);
+  MPI_Bcast(&contact_delay,1,MPI_INT,0,world);
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
 

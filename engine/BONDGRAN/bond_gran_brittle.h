@@ -3,7 +3,7 @@
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 
    bond_style gran/brittle [bending_factor F] [lever_arm radius|midpoint]
-                           [dt_safety S (default 1)]
+                           [dt_safety S (default 1)] [contact_delay N (default 1)]
    bond_coeff T E_b nu_b c_b tan_phi_b [radius_multiplier L] [damping B]
 
    Brittle beam (parallel bond) between two spheres, after Potyondy & Cundall
@@ -22,7 +22,10 @@
    Needs newton_bond off (every bond listed by both atoms) and ghost
    velocities (communicate single vel yes).  On the first force evaluation of
    every run it computes the critical time step of the bond network and stops
-   with an error if the time step exceeds dt_safety times it.
+   with an error if the time step exceeds dt_safety times it.  A broken pair
+   joins the contact model (pair_style gran) at a neighbor rebuild at most
+   contact_delay steps after the break: 1 rebuilds on the next step, more
+   lets the breaks of a burst share one rebuild.
 ------------------------------------------------------------------------- */
 
 #ifdef BOND_CLASS
@@ -34,7 +37,9 @@ BondStyle(gran/brittle,BondGranBrittle)
 #ifndef LMP_BOND_GRAN_BRITTLE_H
 #define LMP_BOND_GRAN_BRITTLE_H
 
+#include <vector>
 #include "bond.h"
+#include "lmptype.h"
 
 namespace LAMMPS_NS {
 
@@ -62,9 +67,18 @@ class BondGranBrittle : public Bond {
   double bending_factor;   // applied bending moment / (k_b * angle)
   int lever_midpoint;      // 1: shear force acts at the bond midpoint
   double dt_safety;        // largest allowed dt / critical dt
+  int contact_delay;       // steps from a break to the neighbor rebuild
   double dt_critical;      // of the current bond network, set each run
   bool check_pending;      // compute the critical step at the next evaluation
   class Fix *rebuild_fix;  // forces a neighbor rebuild after a break
+
+  // constant terms of each entry of the neighbor's bond list, valid while
+  // that list is (terms_build: neighbor build they belong to, -1 = none)
+  struct BondTerms;
+  std::vector<BondTerms> terms;
+  std::vector<char> terms_ready;
+  bigint terms_build;
+  BondTerms bond_terms(int type, int a, int b, double length0) const;
 
   void allocate();
   void check_time_step();

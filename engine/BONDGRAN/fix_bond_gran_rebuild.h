@@ -3,8 +3,8 @@
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 
    Internal fix created by bond_style gran/brittle: it asks the neighbor
-   code to rebuild the lists on the step after a bond broke, so the broken
-   pair enters the contact model at once.  Not meant to be used in decks.
+   code to rebuild the lists soon after a bond broke (contact_delay steps),
+   so the broken pair enters the contact model.  Not meant to be used in decks.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS

@@ -33,6 +33,10 @@ SOURCE_TARBALL = "liggghts_3.8.0+repack1.orig.tar.xz"
 SOURCE_TOP = "LIGGGHTS-PUBLIC-3.8.0"
 BUILD_PACKAGES = ["g++", "make", "xz-utils", "dpkg-dev", "libopenmpi-dev", "openmpi-bin"]
 DEB_SRC_LIST = Path("/etc/apt/sources.list.d/failcast-deb-src.sources")
+# CPU flags of the x86-64-v3 level (AVX2 and FMA among them); /proc/cpuinfo
+# calls LZCNT "abm"
+X86_64_V3_FLAGS = {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave",
+                   "sse4_1", "sse4_2", "ssse3", "popcnt", "cx16"}
 
 
 class EngineError(RuntimeError):
@@ -86,13 +90,22 @@ SOURCE_PATCHES = [
         'memory->grow(bondlist,maxbond,4,"neighbor:bondlist");',
         "bond_partial grew the 4-column bond list with 3 columns (a buffer overrun)",
     ),
+    # BONDGRAN: particles joined by an intact bond interact through the bond
+    # only.  The bond lookup comes after the distance test, so that it is
+    # made for the few pairs in reach, not every pair of the stencil.
     SourcePatch(
         "src/neigh_gran.cpp",
-        "if (exclude && exclusion(i,j,type[i],type[j],mask,molecule)) continue;",
-        "if (exclude && exclusion(i,j,type[i],type[j],mask,molecule)) continue;\n"
-        "      if (bondgran_intact_bond(atom,i,j)) continue; // BONDGRAN: a bond, not a contact",
-        "particles joined by an intact bond interact through the bond only",
-        count=8,
+        "if (rsq <= cutsq) {",
+        "if (rsq <= cutsq && !bondgran_intact_bond(atom,i,j)) {",
+        "leave intactly bonded pairs out of the contact lists (lists with contact history)",
+        count=3,
+    ),
+    SourcePatch(
+        "src/neigh_gran.cpp",
+        "if (rsq <= cutsq) neighptr[n++] = j;",
+        "if (rsq <= cutsq && !bondgran_intact_bond(atom,i,j)) neighptr[n++] = j;",
+        "leave intactly bonded pairs out of the contact lists (lists without history)",
+        count=5,
     ),
     SourcePatch(
         "src/neigh_gran.cpp",
@@ -115,11 +128,33 @@ def _sha256_of(paths: list[Path]) -> str:
     return digest.hexdigest()
 
 
+def instruction_set() -> str:
+    """The ``-march`` level the engine is compiled for.
+
+    x86-64-v3 (AVX2, FMA: the bond loop runs about 1.4x faster) when this CPU
+    has it, else the x86-64 baseline.  A named level, never ``native``: every
+    machine of one level runs the same instructions and so gets bitwise the
+    same results.  ``FAILCAST_ENGINE_MARCH`` overrides the choice, e.g. for a
+    cluster whose compute nodes are older than the node that builds.
+    """
+    chosen = os.environ.get("FAILCAST_ENGINE_MARCH")
+    if chosen:
+        return chosen
+    try:
+        cpuinfo = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return "x86-64"
+    flags = next((line.split(":", 1)[1].split() for line in cpuinfo.splitlines()
+                  if line.startswith("flags")), [])
+    return "x86-64-v3" if X86_64_V3_FLAGS <= set(flags) else "x86-64"
+
+
 def build_key() -> str:
-    """Hash of everything the binary depends on (sources, Makefile, edits)."""
+    """Hash of everything the binary depends on (sources, Makefile, edits, CPU level)."""
     inputs = sorted(PACKAGE_DIR.glob("*.[ch]*")) + [MAKEFILE]
     digest = hashlib.sha256(_sha256_of(inputs).encode())
     digest.update(SOURCE_TARBALL.encode())
+    digest.update(instruction_set().encode())
     for patch in SOURCE_PATCHES:
         digest.update(repr((patch.path, patch.old, patch.new, patch.count)).encode())
     digest.update(repr(VTK_ONLY_FILES).encode())
@@ -253,12 +288,20 @@ def build(jobs: int | None = None, force: bool = False) -> Path:
     with tempfile.TemporaryDirectory(dir=CACHE_DIR, prefix="fresh-") as scratch:
         _sync_tree(_prepared_tree(tarball, Path(scratch)), work)
     src = work / "src"
+    # make tracks sources, not flags: objects made with other flags are stale
+    march = instruction_set()
+    compile_settings = f"{MAKEFILE.read_text()}\nMARCH={march}\n"
+    objects = src / "Obj_failcast"
+    settings_stamp = work / "compile-settings.txt"
+    if not settings_stamp.exists() or settings_stamp.read_text() != compile_settings:
+        shutil.rmtree(objects, ignore_errors=True)
     started = time.perf_counter()
-    _run(["make", f"-j{jobs or os.cpu_count() or 1}", "failcast"], log, cwd=src)
+    _run(["make", f"-j{jobs or os.cpu_count() or 1}", "failcast", f"MARCH={march}"], log, cwd=src)
     seconds = time.perf_counter() - started
+    settings_stamp.write_text(compile_settings)
     target.parent.mkdir(parents=True, exist_ok=True)
     record = {"compile_seconds": round(seconds, 1), "jobs": jobs or os.cpu_count(),
-              "project_commit": project_commit(), "key": build_key()}
+              "march": march, "project_commit": project_commit(), "key": build_key()}
     (target.parent / "build.json").write_text(json.dumps(record, indent=2) + "\n")
     staged = target.with_suffix(".partial")
     shutil.copy2(src / "lmp_failcast", staged)

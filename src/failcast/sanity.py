@@ -1,14 +1,16 @@
 """Checks that a finished run is physics, not silent numerical garbage.
 
 The engine refuses an unstable time step before it starts; these checks look
-at what a run produced, so a blow-up that slipped through (or a deck that
-loads too fast) is reported with its step instead of becoming a dataset row:
+at what a run produced, so a blow-up that slipped through is reported with
+its step instead of becoming a dataset row:
 
-- every stress, strain and feature value is finite;
+- every stress, strain, feature and energy value is finite;
 - before the stress peak no particle left the sample (lost from the box);
-- before the peak the particles' velocity spread stays below
-  ``MAX_VELOCITY_SPREAD`` times the platen speed: quasi-static loading moves
-  particles at most at the platen speed, a blow-up throws them far faster.
+- the particles' kinetic energy never exceeds the work the platens have done
+  on the sample.  Energy is conserved: the platens' work goes into bond
+  strain, motion and damping, so kinetic energy above it was made by the
+  integrator (a time step past the stable one).  The work is integrated from
+  the checkpoints by the trapezoidal rule, which ``WORK_MARGIN`` allows for.
 """
 
 from __future__ import annotations
@@ -16,15 +18,22 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-MAX_VELOCITY_SPREAD = 50.0
-SPREADS = ["vx_std", "vy_std", "vz_std"]
+WORK_MARGIN = 1.5
 
 
 class UnphysicalRun(RuntimeError):
     """A run's output shows numerical breakdown."""
 
 
-def check_run(checkpoints: pd.DataFrame, particles: int, platen_speed: float) -> None:
+def platen_work(checkpoints: pd.DataFrame, cross_section: float) -> np.ndarray:
+    """Work done by the platens up to each checkpoint (J): force (stress times
+    the initial cross-section) integrated over their closure, from rest."""
+    force = np.concatenate([[0.0], checkpoints.stress.to_numpy() * cross_section])
+    closure = np.concatenate([[0.0], checkpoints.displacement.to_numpy()])
+    return np.cumsum(0.5 * (force[1:] + force[:-1]) * np.diff(closure))
+
+
+def check_run(checkpoints: pd.DataFrame, particles: int, cross_section: float) -> None:
     numeric = checkpoints.select_dtypes("number")
     bad = ~np.isfinite(numeric.to_numpy())
     if bad.any():
@@ -38,10 +47,11 @@ def check_run(checkpoints: pd.DataFrame, particles: int, platen_speed: float) ->
         first = lost.iloc[0]
         raise UnphysicalRun(f"{particles - int(first.particles)} particles left the sample "
                             f"before failure (step {int(first.step)})")
-    limit = MAX_VELOCITY_SPREAD * platen_speed
-    fast = before[before[SPREADS].max(axis=1) > limit]
-    if len(fast):
-        first = fast.iloc[0]
-        raise UnphysicalRun(f"velocity spread {first[SPREADS].max():.3g} m/s exceeds "
-                            f"{limit:.3g} m/s before failure (step {int(first.step)}): "
-                            "kinetic-energy blow-up or dynamic loading")
+    work = platen_work(checkpoints, cross_section)
+    created = checkpoints.kinetic_energy.to_numpy() > WORK_MARGIN * work
+    if created.any():
+        row = int(np.argmax(created))
+        raise UnphysicalRun(
+            f"kinetic energy {checkpoints.kinetic_energy.iloc[row]:.3g} J exceeds the "
+            f"{work[row]:.3g} J of work the platens did (step {int(checkpoints.step.iloc[row])}): "
+            "energy made by the integrator, the time step is past the stable one")

@@ -33,7 +33,7 @@ from failcast.sanity import check_run
 
 FEATURES = ["vx_mean", "vx_std", "vy_mean", "vy_std", "vz_mean", "vz_std", "bonds"]
 CHECKPOINT_COLUMNS = ["step", "time", "displacement", "strain", "stress", "lateral_strain",
-                      *FEATURES, "broken_bonds", "particles"]
+                      *FEATURES, "broken_bonds", "particles", "kinetic_energy"]
 
 
 @dataclass(frozen=True)
@@ -85,13 +85,14 @@ class Loading:
 
     platen_speed: float = 0.1  # m/s per platen: the paper's 0.2 mm/ms stroke rate
     ramp_steps: int = 2000  # platen speed ramped linearly from zero over these steps
-    dt_fraction: float = 0.5  # time step as a fraction of the engine's critical step
+    dt_fraction: float = 0.7  # time step as a fraction of the engine's critical step
     dt_safety: float = 1.0  # the engine refuses dt above this fraction of critical
     checkpoint_every: int = 1000
     stop_fraction: float = 0.6  # stop once stress < this fraction of the peak ...
     min_stop_strain: float = 0.0  # ... and the strain exceeds this
     max_steps: int = 400_000
     skin_fraction: float = 0.5  # neighbor skin as a fraction of r_min
+    contact_delay: int = 10  # steps from a bond's break to its pair's first contact check
     friction: float = 0.6  # Coulomb friction of unbonded contacts and platens
     platen_stiffness: float = 10.0  # platen contact spring / stiffest bond's normal spring
     restitution: float = 0.5
@@ -101,7 +102,7 @@ class Loading:
     def __post_init__(self):
         if not 0 < self.dt_fraction:
             raise ValueError(f"loading dt_fraction must be > 0, got {self.dt_fraction}")
-        for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps"):
+        for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
 
@@ -146,6 +147,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "contact_E": micro.E_b, "contact_nu": micro.nu_b,
         "restitution": loading.restitution, "friction": loading.friction,
         "bending_factor": loading.bending_factor, "dt_safety": loading.dt_safety,
+        "contact_delay": loading.contact_delay,
         "platen_kn": platen_kn, "platen_kt": platen_kn / (2 * (1 + micro.nu_b)),
         "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,
         "radius_multiplier": micro.radius_multiplier, "bond_damping": micro.damping,
@@ -194,7 +196,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout, binary=binary)
     wall_time = time.perf_counter() - started
     checkpoints = read_checkpoints(folder / "checkpoints.txt")
-    check_run(checkpoints, stats["particles"], loading.platen_speed)
+    check_run(checkpoints, stats["particles"], math.pi * sample.radius ** 2)
     macro = macro_properties(checkpoints)
     checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
     summary = {

@@ -6,9 +6,15 @@ accurate values, made in the same invocation on the same sample.  Errors are
 relative differences of E, UCS, critical strain and failure time, and a
 feature error: the RMS difference of each feature's curve against strain
 (interpolated onto the reference's strains) over the reference curve's
-spread, averaged over the seven features.  The recommended setting of each
-numerical knob (time step, skin) is its fastest value with E and UCS within
-the tolerance.
+spread, averaged over the seven features.
+
+Failure is chaotic: a change as small as the rounding of one formula moves a
+sample's peak by a percent or two.  So every point runs on several packings
+(seeds), each against its own reference, and a point's error is the mean of
+the signed errors (the knob's systematic effect); the worst single packing is
+reported beside it.  The recommended setting of each numerical knob (time
+step, skin, contact delay) is its fastest value whose systematic E and UCS
+errors lie within the tolerance.
 """
 
 from __future__ import annotations
@@ -21,7 +27,8 @@ import pandas as pd
 
 from failcast.simulation import FEATURES, Loading, Sample
 
-LOADING_KNOBS = ("dt_fraction", "platen_speed", "skin_fraction", "checkpoint_every")
+LOADING_KNOBS = ("dt_fraction", "platen_speed", "skin_fraction", "checkpoint_every", "contact_delay")
+INTEGER_KNOBS = ("checkpoint_every", "contact_delay")
 RESOLUTION = "radius_scale"  # multiplies r_min and r_max: coarser or finer samples
 PROPERTIES = ("youngs_modulus", "ucs", "critical_strain", "failure_time")
 
@@ -33,7 +40,7 @@ def point_settings(sample: Sample, loading: Loading, knob: str, value: float) ->
                                    r_max=sample.r_max * value), loading
     if knob not in LOADING_KNOBS:
         raise ValueError(f"unknown knob {knob!r}; known: {', '.join((*LOADING_KNOBS, RESOLUTION))}")
-    cast = int if knob == "checkpoint_every" else float
+    cast = int if knob in INTEGER_KNOBS else float
     return sample, dataclasses.replace(loading, **{knob: cast(value)})
 
 
@@ -50,25 +57,39 @@ def feature_error(run: pd.DataFrame, reference: pd.DataFrame) -> float:
 
 
 def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: pd.DataFrame) -> dict:
-    """One sweep point's cost and errors against the reference run."""
+    """One sweep point's cost and signed relative errors against the reference run."""
     row = {"wall_time": point["wall_time"], "steps": point["steps"], "particles": point["particles"],
            "speedup": reference["wall_time"] / point["wall_time"]}
     for name in PROPERTIES:
-        row[f"{name}_error"] = abs(point[name] / reference[name] - 1)
+        row[f"{name}_error"] = point[name] / reference[name] - 1
     row["feature_error"] = feature_error(table, reference_table)
     return row
+
+
+def over_seeds(rows: list[dict]) -> dict:
+    """One sweep point over its packings: mean cost, the systematic error of
+    each property (magnitude of the mean signed error) and the worst packing's."""
+    table = pd.DataFrame(rows)
+    summary = {"seeds": len(table)}
+    for column in ("wall_time", "steps", "particles", "speedup", "feature_error"):
+        summary[column] = float(table[column].mean())
+    for name in PROPERTIES:
+        signed = table[f"{name}_error"]
+        summary[f"{name}_error"] = abs(float(signed.mean()))
+        summary[f"{name}_worst"] = float(signed.abs().max())
+    return summary
 
 
 # Knobs that only change how the model is integrated.  Platen speed, checkpoint
 # interval and particle size define the experiment (time to failure in ms,
 # the paper's checkpoint every 1000 steps, the sample): they are measured and
 # reported, not recommended away.
-NUMERICAL_KNOBS = ("dt_fraction", "skin_fraction")
+NUMERICAL_KNOBS = ("dt_fraction", "skin_fraction", "contact_delay")
 
 
 def recommend(table: pd.DataFrame, tolerance: float) -> dict:
-    """Per numerical knob, the fastest value whose E and UCS lie within ``tolerance``
-    of the reference."""
+    """Per numerical knob, the fastest value whose systematic E and UCS errors
+    lie within ``tolerance`` of the reference."""
     chosen = {}
     for knob, rows in table[table.knob.isin(NUMERICAL_KNOBS)].groupby("knob"):
         good = rows[(rows.youngs_modulus_error <= tolerance) & (rows.ucs_error <= tolerance)]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from statistics import fmean
 
 import pandas as pd
 
@@ -179,15 +180,16 @@ def paper_vs_failcast(metrics_csv: str, verification_csv: str, summaries: list[s
     tables.write_table(table, markdown, csv, "The paper's numbers beside failcast's")
 
 
-def benchmark_point(engine_record: str, calibration: str | None, point: str, benchmark: dict,
-                    rock: dict, sample: dict, loading: dict, table: str) -> None:
-    """The reference run, or the study's settings with one knob changed."""
+def benchmark_point(engine_record: str, calibration: str | None, point: str, seed: int,
+                    benchmark: dict, rock: dict, sample: dict, loading: dict, table: str) -> None:
+    """The reference run, or the study's settings with one knob changed, on
+    the packing of ``seed``."""
     from failcast import tradeoff
 
     rock_id = benchmark["rock"]
     settings = _one_rock_config(rock_id, rock, sample, loading)
     base = _base_micro(calibration, rock)
-    study_sample = configuration.sample_of(settings, rock_id)
+    study_sample = configuration.sample_of(settings, rock_id, seed=seed)
     study_loading = configuration.loading_of(settings)
     if point == "reference":
         run_sample, run_loading = study_sample, configuration.loading_of(settings, **benchmark["reference"])
@@ -199,32 +201,43 @@ def benchmark_point(engine_record: str, calibration: str | None, point: str, ben
                                                           float(value))
     run_compression(Path(table).parent, run_sample, configuration.micro_of(settings, rock_id, **base),
                     run_loading, binary=_engine_binary(engine_record),
-                    labels={"run": point, "rock": rock_id})
+                    labels={"run": f"{point}_seed{seed}", "rock": rock_id})
 
 
 def benchmark_summary(summaries: list[str], training: str, verification: str, benchmark: dict,
                       loading: dict, outputs: dict) -> None:
     from failcast import tables, tradeoff
 
-    loaded = {Path(s).parent.name: (json.loads(Path(s).read_text()),
-                                    pd.read_parquet(Path(s).parent / "checkpoints.parquet"))
-              for s in summaries}
-    reference, reference_table = loaded.pop("reference")
-    study = loaded.pop("study")
+    # results/benchmark/runs/<point>/seed<N>/macro.json
+    by_point: dict[str, dict[str, tuple[dict, pd.DataFrame]]] = {}
+    for s in summaries:
+        folder = Path(s).parent
+        by_point.setdefault(folder.parent.name, {})[folder.name] = (
+            json.loads(Path(s).read_text()), pd.read_parquet(folder / "checkpoints.parquet"))
+    references = by_point.pop("reference")
+
+    def errors_over_seeds(runs: dict[str, tuple[dict, pd.DataFrame]]) -> dict:
+        return tradeoff.over_seeds([
+            tradeoff.compare(summary, references[seed][0], checkpoints, references[seed][1])
+            for seed, (summary, checkpoints) in runs.items()])
+
+    study = errors_over_seeds(by_point.pop("study"))
     rows = []
-    for point, (summary, checkpoints) in loaded.items():
+    for point, runs in by_point.items():
         knob, value = point.split("__")
         rows.append({"knob": knob, "value": float(value), "study_setting": False,
-                     **tradeoff.compare(summary, reference, checkpoints, reference_table)})
+                     **errors_over_seeds(runs)})
     study_loading = configuration.loading_of({"loading": loading})
     for knob in benchmark["knobs"]:  # the study's own value of every knob: one shared run
         value = getattr(study_loading, knob) if hasattr(study_loading, knob) else 1.0
-        rows.append({"knob": knob, "value": float(value), "study_setting": True,
-                     **tradeoff.compare(study[0], reference, study[1], reference_table)})
+        rows.append({"knob": knob, "value": float(value), "study_setting": True, **study})
     table = pd.DataFrame(rows).sort_values(["knob", "value"]).reset_index(drop=True)
+    reference_seconds = fmean([summary["wall_time"] for summary, _ in references.values()])
+    reference_steps = fmean([summary["steps"] for summary, _ in references.values()])
     tables.write_table(table, outputs["table"], outputs["csv"],
-                       f"Run time against error, {benchmark['rock']} (reference: "
-                       f"{reference['wall_time']:.1f} s, {reference['steps']} steps)")
+                       f"Run time against error, {benchmark['rock']}, mean over packing seeds "
+                       f"{', '.join(sorted(references))} (reference: {reference_seconds:.1f} s, "
+                       f"{reference_steps:.0f} steps)")
     tradeoff.pareto_figure(table, outputs["pareto"], benchmark["tolerance"])
     recommended = tradeoff.recommend(table, benchmark["tolerance"])
     write_text(Path(outputs["recommended"]), json.dumps(

@@ -6,32 +6,39 @@ BENCHMARK = config["benchmark"]
 BENCHMARK_POINTS = ["reference", "study"] + [
     f"{knob}__{value}" for knob, values in BENCHMARK["knobs"].items() for value in values
 ]
+# every point on each packing seed, against that seed's reference
+BENCHMARK_RUNS = expand(
+    "results/benchmark/runs/{point}/seed{seed}/macro.json",
+    point=BENCHMARK_POINTS,
+    seed=BENCHMARK["seeds"],
+)
 
 
 rule benchmark_run:
     input:
         unpack(benchmark_inputs),
     output:
-        table="results/benchmark/runs/{point}/checkpoints.parquet",
-        summary="results/benchmark/runs/{point}/macro.json",
+        table="results/benchmark/runs/{point}/seed{seed}/checkpoints.parquet",
+        summary="results/benchmark/runs/{point}/seed{seed}/macro.json",
     wildcard_constraints:
         point="|".join(BENCHMARK_POINTS),
+        seed=r"\d+",
     params:
         benchmark=BENCHMARK,
         rock=benchmark_rock,
         loading=config["loading"],
         sample=config["sample"],
     log:
-        "logs/benchmark/{point}.log",
+        "logs/benchmark/{point}_seed{seed}.log",
     benchmark:
-        "benchmarks/benchmark/{point}.tsv"
+        "benchmarks/benchmark/{point}_seed{seed}.tsv"
     script:
         "../scripts/benchmark_run.py"
 
 
 rule benchmark:
     input:
-        runs=expand("results/benchmark/runs/{point}/macro.json", point=BENCHMARK_POINTS),
+        runs=BENCHMARK_RUNS,
         training="results/dataset/training.parquet",
         verification="results/dataset/verification.parquet",
     output:

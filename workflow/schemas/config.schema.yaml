@@ -137,9 +137,11 @@ properties:
     properties:
       platen_speed: {type: number, exclusiveMinimum: 0, default: 0.1, description: "speed of each platen (m/s); the paper's 0.2 mm/ms stroke rate"}
       ramp_steps: {type: integer, minimum: 1, default: 2000, description: "steps over which the platen speed ramps up from zero"}
-      dt_fraction: {type: number, exclusiveMinimum: 0, default: 0.5, description: "time step / engine's critical time step"}
+      dt_fraction: {type: number, exclusiveMinimum: 0, default: 0.7, description: "time step / engine's critical time step"}
       dt_safety: {type: number, exclusiveMinimum: 0, default: 1.0, description: "the engine refuses dt above this fraction of critical"}
       checkpoint_every: {type: integer, minimum: 1, default: 1000, description: "steps between checkpoint rows"}
+      skin_fraction: {type: number, exclusiveMinimum: 0, default: 0.5, description: "neighbor skin as a fraction of r_min"}
+      contact_delay: {type: integer, minimum: 1, default: 10, description: "steps from a bond's break to the neighbor rebuild that gives its pair contact"}
       stop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "stop once the stress falls below this fraction of its peak"}
       max_steps: {type: integer, minimum: 1, default: 400000, description: "hard cap on a run's steps"}
       bond_damping: {type: number, minimum: 0, default: 0.05, description: "bond damping, fraction of critical"}
@@ -181,5 +183,6 @@ properties:
         type: object
         default: {dt_fraction: [0.2, 0.5, 1.0]}
         additionalProperties: {type: array, minItems: 1, items: {type: number}}
+      seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}, default: [1, 2, 3], description: "packing seeds every point runs on (failure is chaotic: errors are averaged over packings)"}
       runs_per_rock: {type: array, items: {type: integer, minimum: 1}, default: [2, 4, 6, 8, 10]}
       checkpoint_strides: {type: array, items: {type: integer, minimum: 1}, default: [1, 2, 4]}
