@@ -3,12 +3,16 @@
 ``failcast-bench engine`` compresses a dense bonded cylinder of about 5000
 particles and reports the cost per particle-step on one core before and
 after the stress peak, from LIGGGHTS' own loop timers, with the engine's
-build time.
+build time.  It runs the same sample side by side at the previous settings
+(time step 0.5 x critical, a rebuild on the step after every break) and at
+the study's, and with ``--baseline BINARY`` also on another engine build,
+so every speed-up is a ratio measured in one invocation.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import re
 import sys
@@ -45,29 +49,60 @@ def cost_per_particle_step(segments: list[dict]) -> float:
     return 1e6 * core_seconds / particle_steps
 
 
-def engine_benchmark(folder: Path) -> dict:
-    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, Loading())
+# the settings before the run-time work, then one change at a time
+PREVIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1)
+SETTINGS_STEPS = [
+    ("previous settings (dt 0.5 x critical, contact_delay 1)", PREVIOUS_SETTINGS),
+    ("time step 0.7 x critical", dataclasses.replace(PREVIOUS_SETTINGS, dt_fraction=0.7)),
+    ("study settings (also contact_delay 10)", Loading()),
+]
+
+
+def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
+    """One compression of the dense cylinder: its cost and its result."""
+    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary)
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]
     before = [s for s in segments if s["end_step"] <= peak]
     after = [s for s in segments if s["end_step"] > peak]
-    build_record = engine.binary_path().parent / "build.json"
     return {
+        "engine": str(binary or engine.binary_path()),
+        "dt_fraction": loading.dt_fraction, "contact_delay": loading.contact_delay,
         "particles": result.summary["particles"], "bonds": result.summary["bonds"],
         "steps": result.summary["steps"], "peak_step": peak,
         "wall_time_s": round(result.summary["wall_time"], 2),
         "us_per_particle_step_before_peak": round(cost_per_particle_step(before), 4),
         "us_per_particle_step_after_peak": round(cost_per_particle_step(after), 4),
-        "engine_build": json.loads(build_record.read_text()) if build_record.exists() else None,
+        "youngs_modulus_GPa": round(result.summary["youngs_modulus"] / 1e9, 3),
+        "ucs_MPa": round(result.summary["ucs"] / 1e6, 2),
     }
+
+
+def engine_benchmark(folder: Path, baseline: Path | None = None) -> dict:
+    variants = [("baseline engine, previous settings", PREVIOUS_SETTINGS, baseline)] if baseline else []
+    variants += [(f"this engine, {name}", loading, None) for name, loading in SETTINGS_STEPS]
+    runs = {}
+    for index, (name, loading, binary) in enumerate(variants):
+        runs[name] = timed_run(folder / f"variant{index}", loading, binary)
+    first = next(iter(runs.values()))
+    for run in runs.values():  # speed-ups against the first variant, same sample
+        run["speedup_wall"] = round(first["wall_time_s"] / run["wall_time_s"], 3)
+        for phase in ("before_peak", "after_peak"):
+            key = f"us_per_particle_step_{phase}"
+            run[f"speedup_per_particle_step_{phase}"] = round(first[key] / run[key], 3)
+    build_record = engine.binary_path().parent / "build.json"
+    return {"runs": runs,
+            "engine_build": json.loads(build_record.read_text()) if build_record.exists() else None}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
     parser.add_argument("benchmark", choices=["engine"])
     parser.add_argument("--folder", type=Path, default=Path("results/benchmarks/engine"))
+    parser.add_argument("--baseline", type=Path, default=None,
+                        help="another engine binary to run first, at the previous settings")
     args = parser.parse_args(argv)
-    report = engine_benchmark(args.folder)
+    report = engine_benchmark(args.folder, args.baseline)
     text = json.dumps(report, indent=2) + "\n"
     write_text(args.folder / "report.json", text)
     sys.stdout.write(text)
