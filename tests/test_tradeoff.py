@@ -12,18 +12,31 @@ from small_rock import SMALL_CYLINDER
 
 
 def sweep_table():
-    rows = [("dt_fraction", 0.5, 40.0, 0.001, 0.015), ("dt_fraction", 0.7, 30.0, 0.001, 0.011),
-            ("dt_fraction", 1.0, 24.0, 0.001, 0.038), ("skin_fraction", 0.2, 39.0, 0.0, 0.01),
-            ("platen_speed", 0.2, 20.0, 0.0, 0.007)]
-    return pd.DataFrame(rows, columns=["knob", "value", "wall_time", "youngs_modulus_error",
-                                       "ucs_error"])
+    columns = ["knob", "value", "study_setting", "wall_time", "youngs_modulus_error",
+               "ucs_error", "feature_error"]
+    rows = [("dt_fraction", 0.5, True, 40.0, 0.001, 0.015, 0.60),
+            ("dt_fraction", 0.7, False, 30.0, 0.001, 0.011, 0.62),
+            ("dt_fraction", 1.0, False, 24.0, 0.001, 0.038, 0.62),  # misses UCS
+            ("dt_fraction", 1.4, False, 18.0, 0.001, 0.001, 0.90),  # features drift
+            ("skin_fraction", 0.2, False, 39.0, 0.0, 0.01, 0.6),
+            ("skin_fraction", 0.5, True, 40.0, 0.0, 0.01, 0.6),
+            ("contact_delay", 1, False, 40.0, 0.0, 0.01, 0.6),
+            ("contact_delay", 10, True, 30.0, 0.0, 0.01, 0.6),
+            ("contact_delay", 50, False, 29.0, 0.0, 0.01, 0.6),
+            ("platen_speed", 0.2, False, 20.0, 0.0, 0.007, 0.6)]
+    return pd.DataFrame(rows, columns=columns)
 
 
-def test_recommends_the_fastest_numerical_setting_within_tolerance():
+def test_recommends_the_fastest_setting_within_tolerance_whose_features_hold():
     chosen = recommend(sweep_table(), tolerance=0.02)
-    assert chosen["dt_fraction"]["value"] == 0.7  # 1.0 is faster but misses UCS
-    assert chosen["skin_fraction"]["value"] == 0.2
+    assert chosen["dt_fraction"]["value"] == 0.7
     assert "platen_speed" not in chosen  # it defines the experiment: reported, not chosen
+
+
+def test_keeps_the_study_value_unless_another_is_clearly_faster():
+    chosen = recommend(sweep_table(), tolerance=0.02)
+    assert chosen["skin_fraction"]["value"] == 0.5  # 39 s against 40 s is timing noise
+    assert chosen["contact_delay"]["value"] == 10
 
 
 def curves(shift=0.0):

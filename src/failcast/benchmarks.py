@@ -5,8 +5,9 @@ particles and reports the cost per particle-step on one core before and
 after the stress peak, from LIGGGHTS' own loop timers, with the engine's
 build time.  It runs the same sample side by side at the previous settings
 (time step 0.5 x critical, a rebuild on the step after every break) and at
-the study's, and with ``--baseline BINARY`` also on another engine build,
-so every speed-up is a ratio measured in one invocation.
+the study's, and with ``--baseline BINARY`` (repeatable) first on other
+engine builds at the previous settings, so every speed-up is a ratio
+measured in one invocation.
 """
 
 from __future__ import annotations
@@ -78,8 +79,9 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
     }
 
 
-def engine_benchmark(folder: Path, baseline: Path | None = None) -> dict:
-    variants = [("baseline engine, previous settings", PREVIOUS_SETTINGS, baseline)] if baseline else []
+def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
+    variants = [(f"baseline {binary}, previous settings", PREVIOUS_SETTINGS, binary)
+                for binary in baselines]
     variants += [(f"this engine, {name}", loading, None) for name, loading in SETTINGS_STEPS]
     runs = {}
     for index, (name, loading, binary) in enumerate(variants):
@@ -99,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
     parser.add_argument("benchmark", choices=["engine"])
     parser.add_argument("--folder", type=Path, default=Path("results/benchmarks/engine"))
-    parser.add_argument("--baseline", type=Path, default=None,
+    parser.add_argument("--baseline", type=Path, action="append", default=[],
                         help="another engine binary to run first, at the previous settings")
     args = parser.parse_args(argv)
     report = engine_benchmark(args.folder, args.baseline)

@@ -13,8 +13,17 @@ sample's peak by a percent or two.  So every point runs on several packings
 (seeds), each against its own reference, and a point's error is the mean of
 the signed errors (the knob's systematic effect); the worst single packing is
 reported beside it.  The recommended setting of each numerical knob (time
-step, skin, contact delay) is its fastest value whose systematic E and UCS
-errors lie within the tolerance.
+step, skin, contact delay) is its fastest value that passes two tests:
+
+- its systematic E and UCS errors lie within the tolerance;
+- its features (the models' inputs) stay as close to the reference as the
+  knob's closest value does, within ``FEATURE_SLACK``: the velocity features
+  are as chaotic as the peak, so the knob's best value marks their floor.
+
+The study's own value is kept unless a passing value is faster by more than
+``TIMING_NOISE``, the run-to-run scatter of wall times on a shared machine.
+The failure time is compared at the reference's platen speed (it scales with
+the loading rate).
 """
 
 from __future__ import annotations
@@ -61,9 +70,16 @@ def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: 
     row = {"wall_time": point["wall_time"], "steps": point["steps"], "particles": point["particles"],
            "speedup": reference["wall_time"] / point["wall_time"]}
     for name in PROPERTIES:
-        row[f"{name}_error"] = point[name] / reference[name] - 1
+        row[f"{name}_error"] = _rate_free(point, name) / _rate_free(reference, name) - 1
     row["feature_error"] = feature_error(table, reference_table)
     return row
+
+
+def _rate_free(summary: dict, name: str) -> float:
+    """The failure time times the platen speed (a closure), else the property."""
+    if name == "failure_time":
+        return summary[name] * summary["loading"]["platen_speed"]
+    return summary[name]
 
 
 def over_seeds(rows: list[dict]) -> dict:
@@ -85,19 +101,27 @@ def over_seeds(rows: list[dict]) -> dict:
 # the paper's checkpoint every 1000 steps, the sample): they are measured and
 # reported, not recommended away.
 NUMERICAL_KNOBS = ("dt_fraction", "skin_fraction", "contact_delay")
+FEATURE_SLACK = 1.1
+TIMING_NOISE = 0.05
 
 
 def recommend(table: pd.DataFrame, tolerance: float) -> dict:
-    """Per numerical knob, the fastest value whose systematic E and UCS errors
-    lie within ``tolerance`` of the reference."""
+    """Per numerical knob, the fastest value that passes (see the module's
+    notes); the study's value when none passing is clearly faster."""
     chosen = {}
     for knob, rows in table[table.knob.isin(NUMERICAL_KNOBS)].groupby("knob"):
-        good = rows[(rows.youngs_modulus_error <= tolerance) & (rows.ucs_error <= tolerance)]
-        if len(good):
-            best = good.sort_values("wall_time").iloc[0]
-            chosen[knob] = {"value": best["value"], "wall_time": best["wall_time"],
-                            "youngs_modulus_error": best["youngs_modulus_error"],
-                            "ucs_error": best["ucs_error"]}
+        feature_floor = rows.feature_error.min()
+        good = rows[(rows.youngs_modulus_error <= tolerance) & (rows.ucs_error <= tolerance)
+                    & (rows.feature_error <= FEATURE_SLACK * feature_floor)]
+        if not len(good):
+            continue
+        best = good.sort_values("wall_time").iloc[0]
+        study = good[good.study_setting]
+        if len(study) and best["wall_time"] > (1 - TIMING_NOISE) * study.wall_time.iloc[0]:
+            best = study.iloc[0]
+        chosen[knob] = {"value": best["value"], "wall_time": best["wall_time"],
+                        "youngs_modulus_error": best["youngs_modulus_error"],
+                        "ucs_error": best["ucs_error"], "feature_error": best["feature_error"]}
     return chosen
 
 
