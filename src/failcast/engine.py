@@ -336,7 +336,7 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     failing run raises EngineError naming the log and the engine's first
     ERROR line.
     """
-    binary = binary or binary_path()
+    binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
     if not binary.exists():
         raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
     deck = Path(deck).resolve()
