@@ -8,6 +8,11 @@ build time.  It runs the same sample side by side at the previous settings
 the study's, and with ``--baseline BINARY`` (repeatable) first on other
 engine builds at the previous settings, so every speed-up is a ratio
 measured in one invocation.
+
+``failcast-bench stability`` sweeps the time step of a small test rock up to
+and past the engine's guard (lifted where needed with ``dt_safety``) and
+reports, per step, E and UCS against a run at 0.25 x critical, or which check
+stopped the run: the engine's guard or the run's sanity check.
 """
 
 from __future__ import annotations
@@ -21,6 +26,8 @@ from pathlib import Path
 
 from failcast import engine
 from failcast.atomic import write_text
+from failcast.macro import MacroError
+from failcast.sanity import UnphysicalRun
 from failcast.simulation import Loading, MicroParameters, Sample, run_compression
 
 LOOP_LINE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
@@ -29,6 +36,16 @@ LOOP_LINE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) ste
 DENSE_CYLINDER = Sample(radius=5e-3, height=20e-3, r_min=0.235e-3, r_max=0.47e-3,
                         density=2655.0, seed=1)
 DENSE_ROCK = MicroParameters(E_b=30e9, nu_b=0.25, c_b=60e6, tan_phi_b=1.0)
+
+# a cheap rock (also the tests'): a few hundred particles that fail within
+# ~10,000 steps
+SMALL_CYLINDER = Sample(radius=2.5e-3, height=10e-3, r_min=0.3e-3, r_max=0.6e-3,
+                        density=2500.0, seed=11)
+SMALL_ROCK = MicroParameters(E_b=20e9, nu_b=0.25, c_b=40e6, tan_phi_b=1.0)
+# (time step / critical estimate, the guard's dt_safety): up to the default
+# guard, one refused by it, then past it with the guard lifted
+STABILITY_STEPS = [(0.5, 1.0), (0.7, 1.0), (1.0, 1.0), (1.2, 1.0), (1.4, 2.0), (1.7, 2.0),
+                   (2.0, 3.0), (2.5, 3.0)]
 
 
 def loop_segments(log: Path) -> list[dict]:
@@ -97,14 +114,40 @@ def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
             "engine_build": json.loads(build_record.read_text()) if build_record.exists() else None}
 
 
+def stability_benchmark(folder: Path) -> dict:
+    loading = Loading(checkpoint_every=200)  # large steps fail within few thousand
+    reference = run_compression(folder / "reference", SMALL_CYLINDER, SMALL_ROCK,
+                                dataclasses.replace(loading, dt_fraction=0.25)).summary
+    rows = []
+    for dt_fraction, dt_safety in STABILITY_STEPS:
+        row = {"dt_fraction": dt_fraction, "dt_safety": dt_safety}
+        try:
+            summary = run_compression(
+                folder / f"dt_{dt_fraction}", SMALL_CYLINDER, SMALL_ROCK,
+                dataclasses.replace(loading, dt_fraction=dt_fraction, dt_safety=dt_safety)).summary
+            row.update(outcome="ran",
+                       youngs_modulus_error=round(summary["youngs_modulus"] / reference["youngs_modulus"] - 1, 5),
+                       ucs_error=round(summary["ucs"] / reference["ucs"] - 1, 5))
+        except (engine.EngineError, UnphysicalRun, MacroError) as stopped:
+            row.update(outcome=type(stopped).__name__, message=str(stopped).splitlines()[0][:300])
+        rows.append(row)
+    return {"reference": {"dt_fraction": 0.25, "youngs_modulus": reference["youngs_modulus"],
+                          "ucs": reference["ucs"]}, "runs": rows}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
-    parser.add_argument("benchmark", choices=["engine"])
-    parser.add_argument("--folder", type=Path, default=Path("results/benchmarks/engine"))
+    parser.add_argument("benchmark", choices=["engine", "stability"])
+    parser.add_argument("--folder", type=Path, default=None,
+                        help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
                         help="another engine binary to run first, at the previous settings")
     args = parser.parse_args(argv)
-    report = engine_benchmark(args.folder, args.baseline)
+    args.folder = args.folder or Path("results/benchmarks") / args.benchmark
+    if args.benchmark == "engine":
+        report = engine_benchmark(args.folder, args.baseline)
+    else:
+        report = stability_benchmark(args.folder)
     text = json.dumps(report, indent=2) + "\n"
     write_text(args.folder / "report.json", text)
     sys.stdout.write(text)
