@@ -50,6 +50,14 @@ def test_time_step_past_the_guard_is_refused(tmp_path, liggghts):
         compress(tmp_path, dt_fraction=1.2)
 
 
+def test_the_guard_allows_for_a_printed_time_step_and_no_more(tmp_path, liggghts):
+    # the deck sets its time step from the critical estimate as printed text,
+    # which may come back larger in its last digits than the estimate itself
+    compress(tmp_path / "rounding", dt_fraction=1.0, dt_safety=1.0 - 1e-14)
+    with pytest.raises(EngineError, match="exceeds the safe fraction"):
+        compress(tmp_path / "over", dt_fraction=1.0, dt_safety=1.0 - 1e-6)
+
+
 def test_blow_up_past_the_guard_is_caught_not_silent(tmp_path, liggghts):
     # with the guard lifted, 2.5 times the critical step breaks down: the
     # integrator makes energy, and the run is rejected

@@ -26,6 +26,7 @@ using MathConst::MY_PI;
 
 static const char REBUILD_FIX_ID[] = "failcast_bond_rebuild";
 static const double NO_BOND_LIMIT = 1.0e300;
+static const double PRINTED_ROUNDING = 1.0e-12;
 
 namespace {
 
@@ -354,7 +355,9 @@ void BondGranBrittle::check_time_step()
   memory->destroy(k_rotation);
   MPI_Allreduce(&dt_local,&dt_critical,1,MPI_DOUBLE,MPI_MIN,world);
 
-  if (update->dt > dt_safety*dt_critical) {
+  // a deck sets its time step from this estimate as printed text: a time step
+  // of exactly the safe limit may come back larger in its last digits
+  if (update->dt > dt_safety*dt_critical*(1.0 + PRINTED_ROUNDING)) {
     char msg[512];
     snprintf(msg,sizeof(msg),"Time step exceeds the safe fraction of the bond network's "
              "critical time step: dt = %g s > dt_safety %g x critical %g s; lower the time step",
