@@ -25,3 +25,20 @@ learning:
   grid: {n_estimators: [20], max_depth: [null, 8], min_samples_leaf: [1]}
   seed: 0
   shap_samples: 200
+
+# `snakemake --profile profiles/smoke benchmark`: one value per knob on two
+# packings, to exercise the target; far too small to recommend anything
+benchmark:
+  rock: rock1
+  tolerance: 0.02
+  reference: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 200}
+  knobs:
+    dt_fraction: [0.5]
+    platen_speed: [0.2]
+    skin_fraction: [1.0]
+    contact_delay: [1]
+    checkpoint_every: [100]
+    radius_scale: [0.8]
+  seeds: [1, 2]
+  runs_per_rock: [2, 4]
+  checkpoint_strides: [1, 2]

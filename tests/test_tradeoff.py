@@ -12,18 +12,20 @@ from small_rock import SMALL_CYLINDER
 
 
 def sweep_table():
-    columns = ["knob", "value", "study_setting", "wall_time", "youngs_modulus_error",
-               "ucs_error", "feature_error"]
-    rows = [("dt_fraction", 0.5, True, 40.0, 0.001, 0.015, 0.60),
-            ("dt_fraction", 0.7, False, 30.0, 0.001, 0.011, 0.62),
-            ("dt_fraction", 1.0, False, 24.0, 0.001, 0.038, 0.62),  # misses UCS
-            ("dt_fraction", 1.4, False, 18.0, 0.001, 0.001, 0.90),  # features drift
-            ("skin_fraction", 0.2, False, 39.0, 0.0, 0.01, 0.6),
-            ("skin_fraction", 0.5, True, 40.0, 0.0, 0.01, 0.6),
-            ("contact_delay", 1, False, 40.0, 0.0, 0.01, 0.6),
-            ("contact_delay", 10, True, 30.0, 0.0, 0.01, 0.6),
-            ("contact_delay", 50, False, 29.0, 0.0, 0.01, 0.6),
-            ("platen_speed", 0.2, False, 20.0, 0.0, 0.007, 0.6)]
+    # gain_worst: the smallest speed-up over the study's value among the packings
+    columns = ["knob", "value", "study_setting", "wall_time", "gain_worst",
+               "youngs_modulus_error", "ucs_error", "feature_error"]
+    rows = [("dt_fraction", 0.5, True, 40.0, 1.0, 0.001, 0.015, 0.60),
+            ("dt_fraction", 0.7, False, 30.0, 1.25, 0.001, 0.011, 0.62),
+            ("dt_fraction", 1.0, False, 24.0, 1.5, 0.001, 0.038, 0.62),  # misses UCS
+            ("dt_fraction", 1.4, False, 18.0, 2.0, 0.001, 0.001, 0.90),  # features drift
+            ("skin_fraction", 0.2, False, 39.0, 0.97, 0.0, 0.01, 0.6),
+            ("skin_fraction", 0.5, True, 40.0, 1.0, 0.0, 0.01, 0.6),
+            # 13 % faster on average, but slower than the study's value on one packing
+            ("contact_delay", 1, False, 40.0, 0.7, 0.0, 0.01, 0.6),
+            ("contact_delay", 10, True, 30.0, 1.0, 0.0, 0.01, 0.6),
+            ("contact_delay", 50, False, 26.0, 0.95, 0.0, 0.01, 0.6),
+            ("platen_speed", 0.2, False, 20.0, 1.5, 0.0, 0.007, 0.6)]
     return pd.DataFrame(rows, columns=columns)
 
 
@@ -33,10 +35,13 @@ def test_recommends_the_fastest_setting_within_tolerance_whose_features_hold():
     assert "platen_speed" not in chosen  # it defines the experiment: reported, not chosen
 
 
-def test_keeps_the_study_value_unless_another_is_clearly_faster():
+def test_keeps_the_study_value_unless_another_is_faster_on_every_packing():
     chosen = recommend(sweep_table(), tolerance=0.02)
     assert chosen["skin_fraction"]["value"] == 0.5  # 39 s against 40 s is timing noise
     assert chosen["contact_delay"]["value"] == 10
+    consistently_faster = sweep_table()
+    consistently_faster.loc[consistently_faster.value == 50, "gain_worst"] = 1.1
+    assert recommend(consistently_faster, tolerance=0.02)["contact_delay"]["value"] == 50
 
 
 def curves(shift=0.0):

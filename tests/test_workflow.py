@@ -3,11 +3,14 @@
 One smoke run in a scratch working directory feeds all tests here: every
 table and figure exists, datasets have the schema, metrics are finite, the
 verification covers all eight tests, a second invocation has nothing to do,
-and an interrupted run resumes without recomputing finished runs.
+an interrupted run resumes without recomputing finished runs, and the
+run-time-against-error benchmark target writes its table, plot and
+recommendation.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -141,3 +144,28 @@ def test_the_report_holds_the_figures_with_captions(smoke):
     html = (smoke / "report.html").read_text(errors="replace")
     assert "stress_strain_rock1.png" in html
     assert "Axial stress against axial strain" in html
+
+
+def test_the_benchmark_target_writes_its_table_plot_and_recommendation(smoke):
+    made = snakemake(smoke, "benchmark", timeout=900)
+    assert made.returncode == 0, made.stderr[-3000:]
+    settings = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())["benchmark"]
+    table = pd.read_csv(smoke / "results/benchmark/tradeoff.csv")
+    for knob, values in settings["knobs"].items():
+        swept = table[table.knob == knob]
+        # each value asked for, and the study's own (one shared run per seed)
+        assert set(values) < set(swept.value), knob
+        assert swept.study_setting.sum() == 1, knob
+    assert (table.seeds == len(settings["seeds"])).all()
+    errors = table.filter(regex="_(error|worst)$")
+    assert errors.notna().all().all() and (errors >= 0).all().all()
+    assert (table[table.study_setting].gain_worst == 1.0).all()
+    pareto = smoke / "results/benchmark/pareto.png"
+    assert pareto.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    recommended = json.loads((smoke / "results/benchmark/recommended.json").read_text())
+    assert set(recommended["recommended"]) == {"dt_fraction", "skin_fraction", "contact_delay"}
+    for knob, choice in recommended["recommended"].items():
+        assert choice["value"] in set(table[table.knob == knob].value)
+    curve = pd.read_csv(smoke / "results/benchmark/learning_curve.csv")
+    assert set(curve.runs_per_rock) == set(settings["runs_per_rock"])
+    assert set(curve.checkpoint_stride) == set(settings["checkpoint_strides"])

@@ -20,8 +20,11 @@ step, skin, contact delay) is its fastest value that passes two tests:
   knob's closest value does, within ``FEATURE_SLACK``: the velocity features
   are as chaotic as the peak, so the knob's best value marks their floor.
 
-The study's own value is kept unless a passing value is faster by more than
-``TIMING_NOISE``, the run-to-run scatter of wall times on a shared machine.
+The study's own value is kept unless a passing value is faster than it on
+every packing, by more than ``TIMING_NOISE``.  Wall times scatter: two runs of
+the same work, each sharing the 2-core machine with another run, differ by up
+to a fifth, so a few percent in the mean says nothing; a real speed-up shows
+on each packing, compared pairwise (``gain_worst``).
 The failure time is compared at the reference's platen speed (it scales with
 the loading rate).
 """
@@ -65,10 +68,13 @@ def feature_error(run: pd.DataFrame, reference: pd.DataFrame) -> float:
     return float(np.mean(errors))
 
 
-def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: pd.DataFrame) -> dict:
-    """One sweep point's cost and signed relative errors against the reference run."""
+def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: pd.DataFrame,
+            study_wall_time: float) -> dict:
+    """One sweep point's cost and signed relative errors against the reference
+    run, and its speed-up over the study's settings on the same packing."""
     row = {"wall_time": point["wall_time"], "steps": point["steps"], "particles": point["particles"],
-           "speedup": reference["wall_time"] / point["wall_time"]}
+           "speedup": reference["wall_time"] / point["wall_time"],
+           "gain_over_study": study_wall_time / point["wall_time"]}
     for name in PROPERTIES:
         row[f"{name}_error"] = _rate_free(point, name) / _rate_free(reference, name) - 1
     row["feature_error"] = feature_error(table, reference_table)
@@ -83,12 +89,14 @@ def _rate_free(summary: dict, name: str) -> float:
 
 
 def over_seeds(rows: list[dict]) -> dict:
-    """One sweep point over its packings: mean cost, the systematic error of
-    each property (magnitude of the mean signed error) and the worst packing's."""
+    """One sweep point over its packings: mean cost, the smallest speed-up over
+    the study's settings, the systematic error of each property (magnitude of
+    the mean signed error) and the worst packing's."""
     table = pd.DataFrame(rows)
     summary = {"seeds": len(table)}
     for column in ("wall_time", "steps", "particles", "speedup", "feature_error"):
         summary[column] = float(table[column].mean())
+    summary["gain_worst"] = float(table["gain_over_study"].min())
     for name in PROPERTIES:
         signed = table[f"{name}_error"]
         summary[f"{name}_error"] = abs(float(signed.mean()))
@@ -107,7 +115,7 @@ TIMING_NOISE = 0.05
 
 def recommend(table: pd.DataFrame, tolerance: float) -> dict:
     """Per numerical knob, the fastest value that passes (see the module's
-    notes); the study's value when none passing is clearly faster."""
+    notes); the study's value unless a passing one is faster on every packing."""
     chosen = {}
     for knob, rows in table[table.knob.isin(NUMERICAL_KNOBS)].groupby("knob"):
         feature_floor = rows.feature_error.min()
@@ -115,10 +123,10 @@ def recommend(table: pd.DataFrame, tolerance: float) -> dict:
                     & (rows.feature_error <= FEATURE_SLACK * feature_floor)]
         if not len(good):
             continue
-        best = good.sort_values("wall_time").iloc[0]
         study = good[good.study_setting]
-        if len(study) and best["wall_time"] > (1 - TIMING_NOISE) * study.wall_time.iloc[0]:
-            best = study.iloc[0]
+        if len(study):
+            good = good[good.study_setting | (good.gain_worst > 1 + TIMING_NOISE)]
+        best = good.sort_values("wall_time").iloc[0]
         chosen[knob] = {"value": best["value"], "wall_time": best["wall_time"],
                         "youngs_modulus_error": best["youngs_modulus_error"],
                         "ucs_error": best["ucs_error"], "feature_error": best["feature_error"]}

@@ -215,13 +215,15 @@ def benchmark_summary(summaries: list[str], training: str, verification: str, be
         by_point.setdefault(folder.parent.name, {})[folder.name] = (
             json.loads(Path(s).read_text()), pd.read_parquet(folder / "checkpoints.parquet"))
     references = by_point.pop("reference")
+    study_runs = by_point.pop("study")
 
     def errors_over_seeds(runs: dict[str, tuple[dict, pd.DataFrame]]) -> dict:
         return tradeoff.over_seeds([
-            tradeoff.compare(summary, references[seed][0], checkpoints, references[seed][1])
+            tradeoff.compare(summary, references[seed][0], checkpoints, references[seed][1],
+                             study_wall_time=study_runs[seed][0]["wall_time"])
             for seed, (summary, checkpoints) in runs.items()])
 
-    study = errors_over_seeds(by_point.pop("study"))
+    study = errors_over_seeds(study_runs)
     rows = []
     for point, runs in by_point.items():
         knob, value = point.split("__")
