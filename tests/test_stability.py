@@ -10,24 +10,24 @@ import dataclasses
 import numpy as np
 import pytest
 
+from failcast.benchmarks import CONVERGED_DT_FRACTION, STABILITY_LOADING
 from failcast.engine import EngineError
 from failcast.sanity import UnphysicalRun
 from failcast.simulation import FEATURES, run_compression
-from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
+from small_rock import SMALL_CYLINDER, SMALL_ROCK
 
 pytestmark = pytest.mark.engine
-# finer checkpoints: large time steps reach failure in few thousand steps
-LOADING = dataclasses.replace(SMALL_LOADING, checkpoint_every=200)
 
 
 def compress(folder, micro=SMALL_ROCK, **loading):
-    return run_compression(folder, SMALL_CYLINDER, micro, dataclasses.replace(LOADING, **loading),
-                           timeout=600)
+    return run_compression(folder, SMALL_CYLINDER, micro,
+                           dataclasses.replace(STABILITY_LOADING, **loading), timeout=600)
 
 
 @pytest.fixture(scope="module")
 def converged(tmp_path_factory, liggghts):
-    return compress(tmp_path_factory.mktemp("converged"), dt_fraction=0.25)
+    return compress(tmp_path_factory.mktemp("converged"),
+                    dt_fraction=CONVERGED_DT_FRACTION)
 
 
 def assert_physical(result):

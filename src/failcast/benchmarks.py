@@ -44,6 +44,10 @@ DENSE_ROCK = MicroParameters(E_b=30e9, nu_b=0.25, c_b=60e6, tan_phi_b=1.0)
 SMALL_CYLINDER = Sample(radius=2.5e-3, height=10e-3, r_min=0.3e-3, r_max=0.6e-3,
                         density=2500.0, seed=11)
 SMALL_ROCK = MicroParameters(E_b=20e9, nu_b=0.25, c_b=40e6, tan_phi_b=1.0)
+# the stability runs: finer checkpoints, since large time steps reach failure
+# within a few thousand steps; results are compared with a converged time step
+STABILITY_LOADING = Loading(checkpoint_every=200)
+CONVERGED_DT_FRACTION = 0.25
 # (time step / critical estimate, the guard's dt_safety): up to the default
 # guard, one refused by it, then past it with the guard lifted
 STABILITY_STEPS = [(0.5, 1.0), (0.7, 1.0), (1.0, 1.0), (1.2, 1.0), (1.4, 2.0), (1.7, 2.0),
@@ -126,9 +130,9 @@ def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
 
 
 def stability_benchmark(folder: Path) -> dict:
-    loading = Loading(checkpoint_every=200)  # large steps fail within few thousand
+    loading = STABILITY_LOADING
     reference = run_compression(folder / "reference", SMALL_CYLINDER, SMALL_ROCK,
-                                dataclasses.replace(loading, dt_fraction=0.25)).summary
+                                dataclasses.replace(loading, dt_fraction=CONVERGED_DT_FRACTION)).summary
 
     def outcome(name: str, micro: MicroParameters, case_loading: Loading) -> dict:
         try:
@@ -147,7 +151,7 @@ def stability_benchmark(folder: Path) -> dict:
     cases = [{"case": case, **outcome(f"case_{index}", dataclasses.replace(SMALL_ROCK, **micro),
                                       dataclasses.replace(loading, **changes))}
              for index, (case, micro, changes) in enumerate(STRESS_CASES)]
-    return {"reference": {"dt_fraction": 0.25, "youngs_modulus": reference["youngs_modulus"],
+    return {"reference": {"dt_fraction": CONVERGED_DT_FRACTION, "youngs_modulus": reference["youngs_modulus"],
                           "ucs": reference["ucs"]}, "time_steps": steps, "stress_cases": cases}
 
 

@@ -10,8 +10,9 @@ its step instead of becoming a dataset row:
   on the sample.  Energy is conserved: the platens' work goes into bond
   strain, motion and damping, so kinetic energy above it was made by the
   integrator (a time step past the stable one), or the platens strike a
-  sample too small or loose to be held between them.  The work is integrated from
-  the checkpoints by the trapezoidal rule, which ``WORK_MARGIN`` allows for.
+  sample too small or loose to be held between them.  The work is integrated
+  from the checkpoints by the trapezoidal rule, which ``WORK_MARGIN`` allows
+  for.
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ def check_run(checkpoints: pd.DataFrame, particles: int, cross_section: float) -
         row = int(np.argmax(created))
         raise UnphysicalRun(
             f"kinetic energy {checkpoints.kinetic_energy.iloc[row]:.3g} J exceeds the "
-            f"{work[row]:.3g} J of work the platens did (step {int(checkpoints.step.iloc[row])}): "
-            "more than a quasi-static compression gives: the integrator made energy (a time "
-            "step past the stable one) or the platens knock the sample about instead of "
-            "compressing it (a sample too small or loose for its platens)")
+            f"{work[row]:.3g} J of work the platens did (step {int(checkpoints.step.iloc[row])}), "
+            "more than a quasi-static compression allows: either the integrator made energy "
+            "(a time step past the stable one) or the platens knock about a sample too small "
+            "or loose to be held between them")

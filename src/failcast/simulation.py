@@ -52,6 +52,11 @@ class Sample:
         if self.density <= 0:
             raise ValueError(f"density must be > 0, got {self.density}")
 
+    @property
+    def cross_section(self) -> float:
+        """Initial cross-section (m^2): axial stress is platen force over it."""
+        return math.pi * self.radius ** 2
+
 
 @dataclass(frozen=True)
 class MicroParameters:
@@ -154,7 +159,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,
         "radius_multiplier": micro.radius_multiplier, "bond_damping": micro.damping,
         "top_stl": "top.stl", "bottom_stl": "bottom.stl",
-        "height": sample.height, "cross_section": math.pi * sample.radius ** 2,
+        "height": sample.height, "cross_section": sample.cross_section,
         "checkpoint_every": loading.checkpoint_every, "dt_fraction": loading.dt_fraction,
         "platen_speed": loading.platen_speed, "ramp_steps": loading.ramp_steps,
         "checkpoint_file": "checkpoints.txt",
@@ -198,7 +203,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout, binary=binary)
     wall_time = time.perf_counter() - started
     checkpoints = read_checkpoints(folder / "checkpoints.txt")
-    check_run(checkpoints, stats["particles"], math.pi * sample.radius ** 2)
+    check_run(checkpoints, stats["particles"], sample.cross_section)
     macro = macro_properties(checkpoints)
     checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
     summary = {

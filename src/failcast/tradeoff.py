@@ -123,8 +123,7 @@ def recommend(table: pd.DataFrame, tolerance: float) -> dict:
                     & (rows.feature_error <= FEATURE_SLACK * feature_floor)]
         if not len(good):
             continue
-        study = good[good.study_setting]
-        if len(study):
+        if good.study_setting.any():
             good = good[good.study_setting | (good.gain_worst > 1 + TIMING_NOISE)]
         best = good.sort_values("wall_time").iloc[0]
         chosen[knob] = {"value": best["value"], "wall_time": best["wall_time"],

@@ -231,7 +231,7 @@ def benchmark_summary(summaries: list[str], training: str, verification: str, be
                      **errors_over_seeds(runs)})
     study_loading = configuration.loading_of({"loading": loading})
     for knob in benchmark["knobs"]:  # the study's own value of every knob: one shared run
-        value = getattr(study_loading, knob) if hasattr(study_loading, knob) else 1.0
+        value = getattr(study_loading, knob, 1.0)  # radius_scale 1: the sample as configured
         rows.append({"knob": knob, "value": float(value), "study_setting": True, **study})
     table = pd.DataFrame(rows).sort_values(["knob", "value"]).reset_index(drop=True)
     reference_seconds = fmean([summary["wall_time"] for summary, _ in references.values()])
