@@ -1,0 +1,126 @@
+"""Fingerprints of a workflow's results, to show that a change left them as they were.
+
+``python tools/output_fingerprint.py DIR`` prints one hash per file under
+``DIR/results``; ``python tools/output_fingerprint.py DIR_A DIR_B`` compares
+two working directories (e.g. two smoke runs, before and after a refactor)
+and exits 1 if any result differs.
+
+What is hashed is what a result means, not its bytes where the bytes carry
+more than that:
+
+- Parquet: the table's columns, dtypes and values;
+- JSON: the content, without the fields that measure the machine rather
+  than the study (wall times, the engine's path and version line);
+- tables (Markdown, CSV) and LIGGGHTS decks and data: the text, without
+  lines that report wall times;
+- PNG: the pixels (savefig metadata may differ);
+- joblib (models, SHAP values): the arrays, parameters and scores they hold;
+- LIGGGHTS logs and Snakemake's own files are left out (timings).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+# fields that measure the machine or the install, not the study
+VOLATILE_KEYS = {"wall_time", "engine", "binary", "version", "compile_seconds", "project_commit"}
+VOLATILE_LINE = re.compile(r"run time|wall time|wall_time", re.IGNORECASE)
+SKIPPED_SUFFIXES = {".log"}
+
+
+def _digest(*parts: bytes) -> str:
+    digest = hashlib.sha256()
+    for part in parts:
+        digest.update(part)
+    return digest.hexdigest()[:16]
+
+
+def _without_volatile(value):
+    if isinstance(value, dict):
+        return {k: _without_volatile(v) for k, v in value.items() if k not in VOLATILE_KEYS}
+    if isinstance(value, list):
+        return [_without_volatile(v) for v in value]
+    return value
+
+
+def _frame_digest(frame: pd.DataFrame) -> bytes:
+    values = pd.util.hash_pandas_object(frame, index=True).to_numpy().tobytes()
+    return repr((list(frame.columns), [str(t) for t in frame.dtypes])).encode() + values
+
+
+def _object_digest(value) -> bytes:
+    """Bytes standing for what a loaded joblib object holds."""
+    if isinstance(value, pd.DataFrame):
+        return _frame_digest(value)
+    if isinstance(value, np.ndarray):
+        return repr((value.shape, str(value.dtype))).encode() + np.ascontiguousarray(value).tobytes()
+    if isinstance(value, dict):
+        return b"".join(repr(k).encode() + _object_digest(v) for k, v in sorted(value.items()))
+    if isinstance(value, (list, tuple)):
+        return b"".join(_object_digest(v) for v in value)
+    if hasattr(value, "__dataclass_fields__"):
+        return _object_digest({name: getattr(value, name) for name in value.__dataclass_fields__})
+    if hasattr(value, "estimators_"):  # a fitted forest: its parameters and every tree
+        trees = [t.tree_ for t in value.estimators_]
+        return repr(sorted(value.get_params().items())).encode() + b"".join(
+            np.ascontiguousarray(getattr(t, a)).tobytes()
+            for t in trees for a in ("threshold", "feature", "value"))
+    return repr(value).encode()
+
+
+def fingerprint(path: Path) -> str:
+    suffix = path.suffix
+    if suffix == ".parquet":
+        return _digest(_frame_digest(pd.read_parquet(path)))
+    if suffix == ".json":
+        content = _without_volatile(json.loads(path.read_text()))
+        return _digest(json.dumps(content, sort_keys=True).encode())
+    if suffix == ".png":
+        from matplotlib.image import imread
+
+        pixels = imread(path)
+        return _digest(repr(pixels.shape).encode(), pixels.tobytes())
+    if suffix == ".joblib":
+        import joblib
+
+        return _digest(_object_digest(joblib.load(path)))
+    lines = path.read_bytes().decode(errors="replace").splitlines()
+    return _digest("\n".join(l for l in lines if not VOLATILE_LINE.search(l)).encode())
+
+
+def fingerprints(workdir: Path) -> dict[str, str]:
+    results = Path(workdir) / "results"
+    return {str(p.relative_to(results)): fingerprint(p)
+            for p in sorted(results.rglob("*"))
+            if p.is_file() and p.suffix not in SKIPPED_SUFFIXES and not p.name.startswith(".")}
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) == 1:
+        for name, digest in fingerprints(Path(argv[0])).items():
+            print(f"{digest}  {name}")
+        return 0
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    before, after = (fingerprints(Path(d)) for d in argv)
+    differing = sorted(n for n in before.keys() & after.keys() if before[n] != after[n])
+    only = sorted(before.keys() ^ after.keys())
+    for name in differing:
+        print(f"differs: {name}")
+    for name in only:
+        print(f"only in {'first' if name in before else 'second'}: {name}")
+    same = len(before.keys() & after.keys()) - len(differing)
+    print(f"{same} results identical, {len(differing)} differ, {len(only)} in one directory only")
+    return 1 if differing or only else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
