@@ -17,10 +17,20 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/learn.smk"
 include: "workflow/rules/outputs.smk"
-include: "workflow/rules/benchmark.smk"
+include: "workflow/rules/tradeoff.smk"
 
 
 rule all:
+    default_target: True
     input:
         final_outputs(),
-    default_target: True
+
+
+# one target per rock: `snakemake --cores 2 rock_rock1`
+for rock_id in ROCKS:
+
+    rule:
+        name:
+            f"rock_{rock_id}"
+        input:
+            rock_outputs(rock_id),

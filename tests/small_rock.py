@@ -1,7 +1,7 @@
 """A cheap rock for tests: a few hundred particles that fail within ~10,000 steps."""
 
 from failcast.benchmarks import SMALL_CYLINDER, SMALL_ROCK
-from failcast.simulation import Loading
+from failcast.parameters import Loading
 
 __all__ = ["SMALL_CYLINDER", "SMALL_ROCK", "SMALL_LOADING"]
 

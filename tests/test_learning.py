@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 
 from failcast import learning
-from failcast.learning import FEATURES, LearningSettings
+from failcast.learning import LearningSettings
+from failcast.quantities import FEATURES
 
 TINY = LearningSettings(folds=3, grid={"n_estimators": [20], "max_depth": [None, 5],
                                        "min_samples_leaf": [1]}, seed=0, shap_samples=300, n_jobs=1)
@@ -73,10 +74,14 @@ def models(data):
 
 # ---------------------------------------------------------------- targets and schema
 
-def test_features_match_the_checkpoint_table():
-    from failcast.simulation import FEATURES as SIMULATION_FEATURES
+def test_the_deck_prints_the_checkpoint_columns_the_features_come_from():
+    from failcast.deck import TEMPLATE_DIR
+    from failcast.quantities import CHECKPOINT_COLUMNS
 
-    assert FEATURES == SIMULATION_FEATURES
+    deck = (TEMPLATE_DIR / "compression.in").read_text()
+    printed = deck.split('title "', 1)[1].split('"', 1)[0].split()
+    assert printed == CHECKPOINT_COLUMNS
+    assert set(FEATURES) <= set(printed)
 
 
 def test_targets_are_in_the_papers_units(data):

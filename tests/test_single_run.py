@@ -15,7 +15,9 @@ from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
 from failcast.macro import MacroError, failure_index, macro_properties
-from failcast.simulation import CHECKPOINT_COLUMNS, FEATURES, MicroParameters, run_compression
+from failcast.parameters import MicroParameters
+from failcast.quantities import CHECKPOINT_COLUMNS, FEATURES
+from failcast.simulation import run_compression
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 

@@ -12,8 +12,9 @@ import pytest
 
 from failcast.benchmarks import CONVERGED_DT_FRACTION, STABILITY_LOADING
 from failcast.engine import EngineError
+from failcast.quantities import FEATURES
 from failcast.sanity import UnphysicalRun
-from failcast.simulation import FEATURES, run_compression
+from failcast.simulation import run_compression
 from small_rock import SMALL_CYLINDER, SMALL_ROCK
 
 pytestmark = pytest.mark.engine

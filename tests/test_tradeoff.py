@@ -6,8 +6,18 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from failcast.simulation import FEATURES, Loading
-from failcast.tradeoff import feature_error, point_settings, recommend
+from failcast.parameters import Loading
+from failcast.quantities import FEATURES
+from failcast.tradeoff import (
+    feature_error,
+    parse_point,
+    point_name,
+    point_run_settings,
+    point_settings,
+    recommend,
+    summarise,
+    sweep_points,
+)
 from small_rock import SMALL_CYLINDER
 
 
@@ -64,3 +74,42 @@ def test_sweep_points_change_one_knob():
     assert coarser.r_max == pytest.approx(1.25 * SMALL_CYLINDER.r_max)
     with pytest.raises(ValueError, match="unknown knob"):
         point_settings(SMALL_CYLINDER, Loading(), "gravity", 1.0)
+
+
+def sweep_run(wall_time, youngs, ucs, shift=0.0, platen_speed=0.1):
+    summary = {"wall_time": wall_time, "steps": 1000, "particles": 300, "youngs_modulus": youngs,
+               "ucs": ucs, "critical_strain": 0.004, "failure_time": 4e-4,
+               "loading": {"platen_speed": platen_speed}}
+    return summary, curves(shift)
+
+
+def test_the_summary_averages_signed_errors_over_packings_and_keeps_the_worst():
+    # dt 1.0 errs +4 % in E on one packing and -2 % on the other: systematic +1 %, worst 4 %
+    runs = {
+        "reference": {"seed1": sweep_run(100.0, 10e9, 50e6), "seed2": sweep_run(100.0, 20e9, 60e6)},
+        "study": {"seed1": sweep_run(40.0, 10e9, 50e6), "seed2": sweep_run(50.0, 20e9, 60e6)},
+        "dt_fraction__1.0": {"seed1": sweep_run(20.0, 10.4e9, 50e6),
+                             "seed2": sweep_run(50.0, 19.6e9, 60e6)},
+    }
+    benchmark = {"rock": "rock1", "tolerance": 0.02, "knobs": {"dt_fraction": [1.0]}}
+    sweep = summarise(runs, benchmark, Loading(dt_fraction=0.7))
+    row = sweep.table.set_index("value").loc[1.0]
+    assert row.youngs_modulus_error == pytest.approx(0.01)
+    assert row.youngs_modulus_worst == pytest.approx(0.04)
+    assert row.gain_worst == pytest.approx(1.0)  # no faster than the study on packing 2
+    assert row.wall_time == pytest.approx(35.0)
+    study = sweep.table.set_index("value").loc[0.7]
+    assert bool(study.study_setting) and study.youngs_modulus_error == 0.0
+    # faster on average, but not on every packing: the study's 0.7 stays
+    assert sweep.recommendation["recommended"]["dt_fraction"]["value"] == 0.7
+    assert sweep.recommendation["study_uses"] == {"dt_fraction": 0.7}
+    assert "100.0 s" in sweep.title
+
+
+def test_point_names_round_trip_and_the_reference_changes_only_its_settings():
+    assert parse_point(point_name("contact_delay", 50)) == ("contact_delay", 50.0)
+    assert sweep_points({"knobs": {"dt_fraction": [0.5, 1.0]}}) == [
+        "reference", "study", "dt_fraction__0.5", "dt_fraction__1.0"]
+    _, loading = point_run_settings("reference", SMALL_CYLINDER, Loading(), {"dt_fraction": 0.2})
+    assert loading == Loading(dt_fraction=0.2)
+    assert point_run_settings("study", SMALL_CYLINDER, Loading(), {})[1] == Loading()

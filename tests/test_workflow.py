@@ -21,7 +21,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from failcast.learning import FEATURES
+from failcast.quantities import FEATURES
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.engine
@@ -146,8 +146,8 @@ def test_the_report_holds_the_figures_with_captions(smoke):
     assert "Axial stress against axial strain" in html
 
 
-def test_the_benchmark_target_writes_its_table_plot_and_recommendation(smoke):
-    made = snakemake(smoke, "benchmark", timeout=900)
+def test_the_tradeoff_target_writes_its_table_plot_and_recommendation(smoke):
+    made = snakemake(smoke, "tradeoff", timeout=900)
     assert made.returncode == 0, made.stderr[-3000:]
     settings = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())["benchmark"]
     table = pd.read_csv(smoke / "results/benchmark/tradeoff.csv")

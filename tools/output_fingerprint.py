@@ -11,9 +11,12 @@ more than that:
 - Parquet: the table's columns, dtypes and values;
 - JSON: the content, without the fields that measure the machine rather
   than the study (wall times, the engine's path and version line);
-- tables (Markdown, CSV) and LIGGGHTS decks and data: the text, without
-  lines that report wall times;
-- PNG: the pixels (savefig metadata may differ);
+- CSV tables: the values, without the rows and columns that report run times; a
+  Markdown table with a CSV twin stands for the same table and is left out;
+- other text (Markdown, LIGGGHTS decks and data): the text, without lines
+  that report wall times;
+- PNG: the pixels (savefig metadata may differ), except plots whose axis is
+  a run time (``VOLATILE_FILES``);
 - joblib (models, SHAP values): the arrays, parameters and scores they hold;
 - LIGGGHTS logs and Snakemake's own files are left out (timings).
 """
@@ -32,6 +35,8 @@ import pandas as pd
 # fields that measure the machine or the install, not the study
 VOLATILE_KEYS = {"wall_time", "engine", "binary", "version", "compile_seconds", "project_commit"}
 VOLATILE_LINE = re.compile(r"run time|wall time|wall_time", re.IGNORECASE)
+VOLATILE_COLUMNS = {"wall_time", "speedup", "gain_over_study", "gain_worst"}
+VOLATILE_FILES = {"benchmark/pareto.png"}  # run time on one axis
 SKIPPED_SUFFIXES = {".log"}
 
 
@@ -82,6 +87,11 @@ def fingerprint(path: Path) -> str:
     if suffix == ".json":
         content = _without_volatile(json.loads(path.read_text()))
         return _digest(json.dumps(content, sort_keys=True).encode())
+    if suffix == ".csv":
+        table = pd.read_csv(path)
+        timed = table.astype(str).apply(lambda column: column.str.contains(VOLATILE_LINE)).any(axis=1)
+        table = table[~timed].drop(columns=VOLATILE_COLUMNS & set(table.columns))
+        return _digest(_frame_digest(table))
     if suffix == ".png":
         from matplotlib.image import imread
 
@@ -91,15 +101,26 @@ def fingerprint(path: Path) -> str:
         import joblib
 
         return _digest(_object_digest(joblib.load(path)))
+    return _digest(_stable_text(path).encode())
+
+
+def _stable_text(path: Path) -> str:
     lines = path.read_bytes().decode(errors="replace").splitlines()
-    return _digest("\n".join(l for l in lines if not VOLATILE_LINE.search(l)).encode())
+    return "\n".join(line for line in lines if not VOLATILE_LINE.search(line))
 
 
 def fingerprints(workdir: Path) -> dict[str, str]:
     results = Path(workdir) / "results"
-    return {str(p.relative_to(results)): fingerprint(p)
-            for p in sorted(results.rglob("*"))
-            if p.is_file() and p.suffix not in SKIPPED_SUFFIXES and not p.name.startswith(".")}
+    return {name: fingerprint(p) for p in sorted(results.rglob("*"))
+            if _compared(p, name := str(p.relative_to(results)))}
+
+
+def _compared(path: Path, name: str) -> bool:
+    if not path.is_file() or path.name.startswith(".") or path.suffix in SKIPPED_SUFFIXES:
+        return False
+    if name in VOLATILE_FILES:
+        return False
+    return not (path.suffix == ".md" and path.with_suffix(".csv").exists())
 
 
 def main(argv: list[str]) -> int:

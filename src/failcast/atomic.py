@@ -39,3 +39,9 @@ def staged(path: Path | str) -> Iterator[Path]:
 def write_text(path: Path | str, text: str) -> None:
     with staged(path) as scratch:
         scratch.write_text(text)
+
+
+def write_parquet(frame, path: Path | str) -> None:
+    """Write a pandas DataFrame as Parquet (without its index), atomically."""
+    with staged(path) as scratch:
+        frame.to_parquet(scratch, index=False)

@@ -36,7 +36,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from failcast.atomic import write_text
-from failcast.simulation import Loading, MicroParameters, Sample, run_compression
+from failcast.parameters import Loading, MicroParameters, Sample, run_parameters
+from failcast.simulation import run_compression
 
 # property in the run summary -> the micro-parameter that steers it
 KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "nu_b"}
@@ -64,7 +65,7 @@ class Targets:
             raise ValueError(f"poisson must be 'required' or 'closest', got {self.poisson!r}")
 
     @classmethod
-    def middle_of(cls, laboratory: dict, **tolerances) -> "Targets":
+    def middle_of(cls, laboratory: dict, **tolerances) -> Targets:
         return cls(**{name: 0.5 * sum(laboratory[name]) for name in KNOBS}, **tolerances)
 
     def misses(self, summary: dict) -> dict[str, float]:
@@ -111,10 +112,35 @@ def next_micro(micro: MicroParameters, history: dict[str, list[tuple[float, floa
 
 def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loading,
               targets: Targets, *, max_runs: int = 8, binary: Path | None = None) -> dict:
-    """Iterate compressions in ``folder/iteration_NN`` until the targets are met.
+    """Iterate compressions until E, UCS and Poisson's ratio meet their targets.
 
-    Returns (and writes to ``folder/calibration.json``) the calibrated
-    micro-parameters and every iteration's parameters and properties.
+    Parameters
+    ----------
+    folder : Path
+        Each iteration runs in ``folder/iteration_NN``; the report is also
+        written to ``folder/calibration.json``.
+    sample, start, loading : Sample, MicroParameters, Loading
+        The sample, the first iteration's micro-parameters (Pa, -) and the loading.
+    targets : Targets
+        E and UCS (Pa) and Poisson's ratio to reach, with their tolerances.
+    max_runs : int
+        Compressions allowed.
+    binary : Path, optional
+        The LIGGGHTS binary; by default the one built from the current sources.
+
+    Returns
+    -------
+    dict
+        ``micro``: the calibrated micro-parameters (E_b, c_b in Pa; nu_b,
+        tan_phi_b, radius_multiplier dimensionless); ``iterations``: every
+        run's parameters and properties (Pa, -) and what it missed by (relative
+        for E and UCS, absolute for Poisson's ratio); ``unreachable``: a
+        Poisson's ratio left at nu_b's bound; ``runs`` and ``wall_time`` (s).
+
+    Raises
+    ------
+    CalibrationError
+        The targets were not met within ``max_runs``, or a knob hit its bound.
     """
     folder = Path(folder)
     micro = start
@@ -148,6 +174,28 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
         micro = following
     raise CalibrationError(f"targets not reached in {max_runs} runs; last run: "
                            f"{_describe(iterations[-1])}")
+
+
+def calibrate_rock(folder: Path, rock: dict, settings: dict, sample_settings: dict,
+                   loading_settings: dict, *, binary: Path | None = None) -> dict:
+    """Calibrate one rock of the config, from its micro-parameters to the middle of
+    its laboratory ranges, with the config's ``calibration`` ``settings``."""
+    targets = Targets.middle_of(rock["laboratory"],
+                                relative_tolerance=settings["relative_tolerance"],
+                                poisson_tolerance=settings["poisson_tolerance"],
+                                poisson=settings["poisson"])
+    sample, micro, loading = run_parameters(rock["geometry"], sample_settings, loading_settings,
+                                            rock["micro"])
+    return calibrate(folder, sample, micro, loading, targets, max_runs=settings["max_runs"],
+                     binary=binary)
+
+
+def rock_micro(rock: dict, calibration_report: Path | str | None) -> dict:
+    """A rock's micro-parameters: calibrated when a calibration report is given,
+    else the config's."""
+    if calibration_report is None:
+        return rock["micro"]
+    return json.loads(Path(calibration_report).read_text())["micro"]
 
 
 def _finish(folder: Path, micro: MicroParameters, targets: Targets, iterations: list[dict],

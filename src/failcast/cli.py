@@ -14,6 +14,7 @@ from pathlib import Path
 from failcast import config as configuration
 from failcast.engine import EngineError
 from failcast.macro import MacroError
+from failcast.parameters import run_parameters
 from failcast.sanity import UnphysicalRun
 from failcast.simulation import run_compression
 
@@ -42,10 +43,11 @@ def main(argv: list[str] | None = None) -> int:
         overrides = {name: getattr(args, name) for name in
                      ("E_b", "nu_b", "c_b", "tan_phi_b", "radius_multiplier")
                      if getattr(args, name) is not None}
-        result = run_compression(args.out, configuration.sample_of(config, args.rock, args.seed),
-                                 configuration.micro_of(config, args.rock, **overrides),
-                                 configuration.loading_of(config, particle_dumps=args.dumps),
-                                 ranks=args.ranks)
+        rock = config["rocks"][args.rock]
+        sample, micro, loading = run_parameters(rock["geometry"], config["sample"],
+                                                config["loading"], {**rock["micro"], **overrides},
+                                                args.seed, particle_dumps=args.dumps)
+        result = run_compression(args.out, sample, micro, loading, ranks=args.ranks)
     except (configuration.ConfigError, EngineError, MacroError, UnphysicalRun, ValueError) as error:
         print(f"failcast-rock: {error}", file=sys.stderr)
         return 1

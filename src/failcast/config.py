@@ -1,9 +1,9 @@
-"""The experiment configuration: loading, validation, and the objects it describes.
+"""The experiment configuration: loading and validation.
 
 The JSON Schema in ``workflow/schemas/config.schema.yaml`` is the one
-description of every key (with its default); the workflow and the command
-line validate against it the same way, so a bad key fails with an error
-that names it before any simulation starts.
+description of every key (with its default, see ``failcast.schema``); the
+workflow and the command line validate against it the same way, so a bad key
+fails with an error that names it before any simulation starts.
 """
 
 from __future__ import annotations
@@ -12,10 +12,9 @@ from pathlib import Path
 
 import yaml
 
-from failcast.simulation import Loading, MicroParameters, Sample
+from failcast import REPO_ROOT
+from failcast.schema import SCHEMA_PATH
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-SCHEMA = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
 DEFAULT_CONFIG = REPO_ROOT / "config" / "config.yaml"
 
 
@@ -29,7 +28,7 @@ def validate(config: dict) -> dict:
     from snakemake.utils import validate as snakemake_validate
 
     try:
-        snakemake_validate(config, str(SCHEMA), set_default=True)
+        snakemake_validate(config, str(SCHEMA_PATH), set_default=True)
     except WorkflowError as error:
         raise ConfigError(str(error)) from None
     override = config["sample"].get("geometry_override")
@@ -46,20 +45,3 @@ def validate(config: dict) -> dict:
 def load(path: Path | str = DEFAULT_CONFIG) -> dict:
     with open(path) as handle:
         return validate(yaml.safe_load(handle))
-
-
-def sample_of(config: dict, rock_id: str, seed: int | None = None) -> Sample:
-    geometry = config["rocks"][rock_id]["geometry"]
-    sample = config["sample"]
-    return Sample(**geometry, seed=sample["seed"] if seed is None else seed,
-                  gap_tolerance=sample["gap_tolerance"])
-
-
-def micro_of(config: dict, rock_id: str, **overrides: float) -> MicroParameters:
-    micro = {**config["rocks"][rock_id]["micro"], **overrides}
-    return MicroParameters(**micro, damping=config["loading"]["bond_damping"])
-
-
-def loading_of(config: dict, **overrides) -> Loading:
-    settings = {k: v for k, v in config["loading"].items() if k != "bond_damping"}
-    return Loading(**{**settings, **overrides})

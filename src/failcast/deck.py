@@ -10,9 +10,10 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from failcast import REPO_ROOT
 from failcast.atomic import write_text
 
-TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "liggghts_templates"
+TEMPLATE_DIR = REPO_ROOT / "liggghts_templates"
 PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
 
 

@@ -23,7 +23,8 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
 from failcast.atomic import staged
-from failcast.learning import PROTOCOLS, TARGETS, add_targets, model_list, shap_importance
+from failcast.learning import add_targets, model_list, shap_importance
+from failcast.quantities import PROTOCOLS, TARGETS
 
 DPI = 150
 FEATURE_VALUE_CMAP = "coolwarm"

@@ -23,6 +23,7 @@ the same settings give identical models and metrics, whatever ``n_jobs``.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,49 +33,36 @@ import numpy as np
 import pandas as pd
 from sklearn.ensemble import RandomForestRegressor
 from sklearn.metrics import mean_absolute_error, mean_squared_error, r2_score
-from sklearn.model_selection import GridSearchCV, GroupKFold, GroupShuffleSplit, KFold, train_test_split
+from sklearn.model_selection import (
+    GridSearchCV,
+    GroupKFold,
+    GroupShuffleSplit,
+    KFold,
+    train_test_split,
+)
 
 from failcast.atomic import staged
+from failcast.quantities import FEATURES, PROTOCOLS, TARGETS
+from failcast.schema import default
 
-FEATURES = ["vx_mean", "vx_std", "vy_mean", "vy_std", "vz_mean", "vz_std", "bonds"]
-PROTOCOLS = ("random", "grouped")
 METRICS = ("r2", "mae", "mse")
 _SCORING = {"r2": "r2", "mae": "neg_mean_absolute_error", "mse": "neg_mean_squared_error"}
 _SIGN = {"r2": 1.0, "mae": -1.0, "mse": -1.0}  # sklearn maximises, so errors come negated
 
 
-@dataclass(frozen=True)
-class Target:
-    """A learning target: ``source`` column of the checkpoint table times ``scale``."""
-
-    source: str
-    scale: float
-    label: str
-    unit: str
-
-    @property
-    def axis_label(self) -> str:
-        return f"{self.label} ({self.unit})"
-
-
-TARGETS = {
-    "axial_stress": Target(source="stress", scale=1e-6, label="axial stress", unit="MPa"),
-    "time_to_failure_ms": Target(source="time_to_failure", scale=1e3, label="time to failure",
-                                 unit="ms"),
-}
-
-
-def _default_grid() -> dict:
-    return {"n_estimators": [100, 300], "max_depth": [None, 10, 20], "min_samples_leaf": [1, 2, 4]}
+def _learning_default(key: str):
+    return default("learning", key)
 
 
 @dataclass(frozen=True)
 class LearningSettings:
-    test_fraction: float = 0.2
-    folds: int = 5
-    grid: dict = field(default_factory=_default_grid)
-    seed: int = 0
-    shap_samples: int = 1000  # rows explained by SHAP (a seeded subsample of larger sets)
+    """The config's ``learning`` keys, and how many grid-search fits run at once."""
+
+    test_fraction: float = _learning_default("test_fraction")
+    folds: int = _learning_default("folds")
+    grid: dict = field(default_factory=lambda: copy.deepcopy(_learning_default("grid")))
+    seed: int = _learning_default("seed")
+    shap_samples: int = _learning_default("shap_samples")  # rows explained (a seeded subsample)
     n_jobs: int = 1  # parallel fits of the grid search
 
     def __post_init__(self):
@@ -230,8 +218,26 @@ def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
                     settings: LearningSettings | None = None) -> TrainedModel:
     """Grid-search a Random Forest for ``target`` under ``protocol`` and score it.
 
-    ``train_df`` holds the training runs (``run``, the features and the target
-    column, see ``add_targets``).  The hold-out is never seen by the search.
+    Parameters
+    ----------
+    train_df : DataFrame
+        Checkpoint rows of the training runs: ``run``, the seven features and
+        the target column (``axial_stress`` in MPa, ``time_to_failure_ms`` in
+        ms; see ``add_targets``).
+    target : str
+        A key of ``TARGETS``.
+    protocol : str
+        ``"random"`` (the paper's row-wise split) or ``"grouped"`` (runs kept whole).
+    settings : LearningSettings, optional
+        Hold-out share, folds, grid, seed.
+
+    Returns
+    -------
+    TrainedModel
+        The best forest refitted on the training part, its cross-validation
+        scores (R² as a fraction, MAE and MSE in the target's unit and its
+        square) and its hold-out predictions and scores.  The hold-out is
+        never seen by the search.
     """
     settings = settings or LearningSettings()
     _check_protocol(protocol)
@@ -389,6 +395,18 @@ def shap_values(model, X: pd.DataFrame, settings: LearningSettings | None = None
     return np.asarray(values, dtype=float), X_used
 
 
+def save_explanation(model: TrainedModel, values: np.ndarray, rows: pd.DataFrame, path) -> Path:
+    """Write one model's SHAP values and the rows they explain, atomically."""
+    with staged(path) as scratch:
+        joblib.dump({"target": model.target, "values": values, "rows": rows}, scratch)
+    return Path(path)
+
+
+def load_explanations(paths) -> dict:
+    """target -> (SHAP values, rows explained), from files of ``save_explanation``."""
+    return {d["target"]: (d["values"], d["rows"]) for d in map(joblib.load, paths)}
+
+
 def shap_importance(values: np.ndarray, feature_names) -> pd.Series:
     """Mean |SHAP| per feature, largest first."""
     values = np.asarray(values, dtype=float)
@@ -415,6 +433,10 @@ def load_model(path) -> TrainedModel:
     return model
 
 
-__all__ = ["FEATURES", "TARGETS", "PROTOCOLS", "METRICS", "Target", "LearningSettings", "TrainedModel",
-           "add_targets", "model_list", "holdout_split", "cv_folds", "train_and_score", "metrics_table",
-           "add_predictions", "verify", "shap_values", "shap_importance", "save_model", "load_model"]
+def load_models(paths) -> dict:
+    """The models saved at ``paths``, as target -> protocol -> TrainedModel."""
+    models: dict = {}
+    for path in paths:
+        model = load_model(path)
+        models.setdefault(model.target, {})[model.protocol] = model
+    return models

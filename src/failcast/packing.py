@@ -341,10 +341,28 @@ def _clear_of(centre, radius, other_centres, other_radii) -> bool:
 def pack_cylinder(cylinder_radius: float, height: float, r_min: float, r_max: float, seed: int, *,
                   max_failed_tries: int = 2000, seed_spheres: int = 4,
                   batch_size: int = 256) -> Packing:
-    """Pack spheres with radii in [r_min, r_max] densely into a cylinder (SI units).
+    """Pack spheres densely into the cylinder 0 <= z <= height, x^2 + y^2 <= radius^2.
 
-    ``max_failed_tries`` consecutive rejected trials end the packing; trials are
-    fitted ``batch_size`` at a time.  The result depends only on the arguments.
+    Parameters
+    ----------
+    cylinder_radius, height : float
+        The cylinder (m).
+    r_min, r_max : float
+        The range of sphere radii (m); ``r_max`` must fit the cylinder.
+    seed : int
+        Seed of the random trial points: the result depends only on the arguments.
+    max_failed_tries : int
+        Consecutive rejected trials that end the packing.
+    seed_spheres : int
+        Spheres of radius ``r_max`` dropped at random before the gap filling.
+    batch_size : int
+        Trials fitted at once.
+
+    Returns
+    -------
+    Packing
+        Centres (m, shape (N, 3)) and radii (m, shape (N,)) of the spheres,
+        which overlap nothing beyond round-off and lie inside the cylinder.
     """
     for name, value in [("cylinder_radius", cylinder_radius), ("height", height),
                         ("r_min", r_min), ("r_max", r_max), ("max_failed_tries", max_failed_tries),

@@ -26,90 +26,12 @@ import numpy as np
 import pandas as pd
 
 from failcast import engine, packing
-from failcast.atomic import staged, write_text
+from failcast.atomic import write_parquet, write_text
 from failcast.deck import render, write_platen_stl
 from failcast.macro import macro_properties, with_time_to_failure
+from failcast.parameters import Loading, MicroParameters, Sample
+from failcast.quantities import CHECKPOINT_COLUMNS
 from failcast.sanity import check_run
-
-FEATURES = ["vx_mean", "vx_std", "vy_mean", "vy_std", "vz_mean", "vz_std", "bonds"]
-CHECKPOINT_COLUMNS = ["step", "time", "displacement", "strain", "stress", "lateral_strain",
-                      *FEATURES, "broken_bonds", "particles", "kinetic_energy"]
-
-
-@dataclass(frozen=True)
-class Sample:
-    """A bonded cylinder's geometry and material (SI)."""
-
-    radius: float
-    height: float
-    r_min: float
-    r_max: float
-    density: float
-    seed: int
-    gap_tolerance: float = 0.05  # bond partners: surface gap <= tolerance * smaller radius
-
-    def __post_init__(self):
-        if self.density <= 0:
-            raise ValueError(f"density must be > 0, got {self.density}")
-
-    @property
-    def cross_section(self) -> float:
-        """Initial cross-section (m^2): axial stress is platen force over it."""
-        return math.pi * self.radius ** 2
-
-
-@dataclass(frozen=True)
-class MicroParameters:
-    """The bond's four parameters (the paper's) plus the two optional ones."""
-
-    E_b: float
-    nu_b: float
-    c_b: float
-    tan_phi_b: float
-    radius_multiplier: float = 1.0
-    damping: float = 0.05
-
-    def __post_init__(self):
-        for name in ("E_b", "c_b", "tan_phi_b", "radius_multiplier"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"micro-parameter {name} must be > 0, got {getattr(self, name)}")
-        # the contact model (Hertz, whose Poisson's ratio is nu_b) needs 0 <= nu_b <= 0.5
-        if not 0.0 <= self.nu_b < 0.5:
-            raise ValueError(f"micro-parameter nu_b must lie in [0, 0.5), got {self.nu_b}")
-        if self.damping < 0:
-            raise ValueError(f"micro-parameter damping must be >= 0, got {self.damping}")
-
-    def rock_parameters(self) -> dict:
-        """The parameters that describe the rock (damping is a numerical setting)."""
-        return {k: v for k, v in asdict(self).items() if k != "damping"}
-
-
-@dataclass(frozen=True)
-class Loading:
-    """How the sample is compressed and recorded."""
-
-    platen_speed: float = 0.1  # m/s per platen: the paper's 0.2 mm/ms stroke rate
-    ramp_steps: int = 2000  # platen speed ramped linearly from zero over these steps
-    dt_fraction: float = 0.7  # time step as a fraction of the engine's critical step
-    dt_safety: float = 1.0  # the engine refuses dt above this fraction of critical
-    checkpoint_every: int = 1000
-    stop_fraction: float = 0.6  # stop once stress < this fraction of the peak ...
-    min_stop_strain: float = 0.0  # ... and the strain exceeds this
-    max_steps: int = 400_000
-    skin_fraction: float = 0.5  # neighbor skin as a fraction of r_min
-    contact_delay: int = 10  # steps from a bond's break to its pair's first contact check
-    friction: float = 0.6  # Coulomb friction of unbonded contacts and platens
-    platen_stiffness: float = 10.0  # platen contact spring / stiffest bond's normal spring
-    restitution: float = 0.5
-    bending_factor: float = 0.5
-    particle_dumps: bool = False  # final.data (particles, intact bonds) for the sample views
-
-    def __post_init__(self):
-        if not 0 < self.dt_fraction:
-            raise ValueError(f"loading dt_fraction must be > 0, got {self.dt_fraction}")
-        for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
 
 
 @dataclass(frozen=True)
@@ -152,8 +74,8 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "contact_E": micro.E_b, "contact_nu": micro.nu_b,
         "restitution": loading.restitution, "friction": loading.friction,
         "bending_factor": loading.bending_factor, "dt_safety": loading.dt_safety,
-        # at its default the keyword is left out, so the deck also runs on an
-        # engine that predates it (the engine benchmark's baseline)
+        # left out at its default, so the deck also runs on builds without the
+        # keyword (a baseline binary of failcast-bench engine)
         "bond_options": "" if loading.contact_delay == 1 else f"contact_delay {loading.contact_delay}",
         "platen_kn": platen_kn, "platen_kt": platen_kn / (2 * (1 + micro.nu_b)),
         "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,
@@ -188,9 +110,45 @@ def read_checkpoints(path: Path) -> pd.DataFrame:
 def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
                     *, ranks: int = 1, launcher: str = "mpirun", timeout: float | None = None,
                     labels: dict | None = None, binary: Path | None = None) -> RunResult:
-    """Run one compression in ``folder``; ``labels`` (run id, rock ...) go into macro.json.
+    """Pack, bond and compress one sample in LIGGGHTS until it has failed.
 
-    ``binary`` defaults to the engine built from the current sources."""
+    Parameters
+    ----------
+    folder : Path
+        Where the run's files go (created if missing; earlier results in it
+        are removed first).
+    sample, micro, loading : Sample, MicroParameters, Loading
+        The cylinder (m, kg/m^3), the bond micro-parameters (Pa, -) and the
+        loading (platen speed in m/s, time step as a fraction of the critical
+        step, checkpoint interval in steps ...).
+    ranks : int
+        MPI ranks for LIGGGHTS, started with ``launcher -n ranks`` when above 1.
+    launcher : str
+        The MPI launcher (``mpirun``, or ``srun`` on a cluster).
+    timeout : float, optional
+        Seconds after which the engine is stopped and an EngineError raised.
+    labels : dict, optional
+        What the run is in a study (run id, rock, split, kind); copied into
+        ``macro.json``.
+    binary : Path, optional
+        The LIGGGHTS binary; by default the one built from the current sources.
+
+    Returns
+    -------
+    RunResult
+        The folder, the checkpoint table (one row per checkpoint: step, time
+        in s, platen displacement in m, axial strain, axial stress in Pa,
+        lateral strain, the seven features in m/s and -, time to failure in s)
+        and the summary written to ``macro.json`` (E and UCS in Pa, Poisson's
+        ratio, critical strain, failure time in s, wall time in s ...).
+
+    Raises
+    ------
+    EngineError
+        LIGGGHTS failed (the message names its log).
+    UnphysicalRun, MacroError
+        The run's output fails the sanity checks, or defines no peak.
+    """
     binary = Path(binary) if binary else engine.binary_path()
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -213,8 +171,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
         "sample": asdict(sample), "micro": asdict(micro), "loading": asdict(loading),
         "engine": str(binary),
     }
-    with staged(folder / "checkpoints.parquet") as scratch:
-        checkpoints.to_parquet(scratch, index=False)
+    write_parquet(checkpoints, folder / "checkpoints.parquet")
     write_text(folder / "macro.json", json.dumps(summary, indent=2, default=list) + "\n")
     return RunResult(folder, checkpoints, summary)
 

@@ -34,13 +34,38 @@ class RunSpec:
         """This run's micro-parameters, given the rock's."""
         return {name: value * self.factors.get(name, 1.0) for name, value in base.items()}
 
+    def labels(self) -> dict:
+        """What the run's summary records of its place in the study."""
+        return {"run": self.run_id, "rock": self.rock, "split": self.split, "kind": self.kind}
+
 
 def _drawn_factors(spread: dict, rng: np.random.Generator) -> dict:
     return {name: 1 + spread[name] * rng.uniform(-1, 1) for name in sorted(spread)}
 
 
 def plan(config: dict) -> dict[str, RunSpec]:
-    """All runs of the study, by run id, in a stable order."""
+    """All runs of the study.
+
+    Parameters
+    ----------
+    config : dict
+        A validated configuration (``failcast.config.validate``): its ``rocks``,
+        ``study`` and ``sample`` sections are read.
+
+    Returns
+    -------
+    dict of str to RunSpec
+        Run id (``<rock>_train<NN>``, ``<rock>_test<R>1``, ``<rock>_test<R>2``) to
+        its specification, rock by rock, training runs first.  Micro-parameters
+        are factors (dimensionless) on the rock's calibrated values; packing
+        seeds are integers.
+
+    Examples
+    --------
+    >>> runs = plan(failcast.config.load())
+    >>> runs["rock1_test12"].factors
+    {'c_b': 1.3}
+    """
     study = config["study"]
     runs: dict[str, RunSpec] = {}
     for number, (rock_id, rock) in enumerate(config["rocks"].items(), start=1):

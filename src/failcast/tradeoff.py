@@ -32,17 +32,53 @@ the loading rate).
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 from pathlib import Path
+from statistics import fmean
 
 import numpy as np
 import pandas as pd
 
-from failcast.simulation import FEATURES, Loading, Sample
+from failcast.parameters import Loading, Sample
+from failcast.quantities import FEATURES
 
 LOADING_KNOBS = ("dt_fraction", "platen_speed", "skin_fraction", "checkpoint_every", "contact_delay")
 INTEGER_KNOBS = ("checkpoint_every", "contact_delay")
 RESOLUTION = "radius_scale"  # multiplies r_min and r_max: coarser or finer samples
 PROPERTIES = ("youngs_modulus", "ucs", "critical_strain", "failure_time")
+
+
+# sweep points besides the knob values: the converged reference run and the
+# study's own settings (which stands for the study's value of every knob)
+REFERENCE, STUDY = "reference", "study"
+
+
+def point_name(knob: str, value) -> str:
+    """The name (a path component) of the sweep point setting ``knob`` to ``value``."""
+    return f"{knob}__{value}"
+
+
+def parse_point(name: str) -> tuple[str, float]:
+    """The knob and value a sweep point's name stands for."""
+    knob, value = name.split("__")
+    return knob, float(value)
+
+
+def sweep_points(benchmark: dict) -> list[str]:
+    """Every point of the config's ``benchmark`` section, the reference and the study first."""
+    return [REFERENCE, STUDY] + [point_name(knob, value)
+                                 for knob, values in benchmark["knobs"].items() for value in values]
+
+
+def point_run_settings(point: str, sample: Sample, loading: Loading,
+                       reference: dict) -> tuple[Sample, Loading]:
+    """The sample and loading of sweep point ``point``, from the study's;
+    ``reference`` holds the reference run's loading changes."""
+    if point == REFERENCE:
+        return sample, dataclasses.replace(loading, **reference)
+    if point == STUDY:
+        return sample, loading
+    return point_settings(sample, loading, *parse_point(point))
 
 
 def point_settings(sample: Sample, loading: Loading, knob: str, value: float) -> tuple[Sample, Loading]:
@@ -102,6 +138,51 @@ def over_seeds(rows: list[dict]) -> dict:
         summary[f"{name}_error"] = abs(float(signed.mean()))
         summary[f"{name}_worst"] = float(signed.abs().max())
     return summary
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    table: pd.DataFrame  # one row per knob value: cost and errors over the packings
+    title: str
+    recommendation: dict  # what recommended.json holds
+
+
+def summarise(runs: dict[str, dict[str, tuple[dict, pd.DataFrame]]], benchmark: dict,
+              study_loading: Loading) -> SweepSummary:
+    """The sweep's table and recommendation.
+
+    ``runs`` maps point name -> packing (e.g. ``seed1``) -> (summary, checkpoints)
+    of every sweep run, the reference and the study's settings included.
+    """
+    by_point = dict(runs)
+    references = by_point.pop(REFERENCE)
+    study_runs = by_point.pop(STUDY)
+
+    def errors_over_seeds(point_runs: dict[str, tuple[dict, pd.DataFrame]]) -> dict:
+        return over_seeds([
+            compare(summary, references[seed][0], checkpoints, references[seed][1],
+                    study_wall_time=study_runs[seed][0]["wall_time"])
+            for seed, (summary, checkpoints) in point_runs.items()])
+
+    study = errors_over_seeds(study_runs)
+    rows = []
+    for point, point_runs in by_point.items():
+        knob, value = parse_point(point)
+        rows.append({"knob": knob, "value": value, "study_setting": False,
+                     **errors_over_seeds(point_runs)})
+    for knob in benchmark["knobs"]:  # the study's own value of every knob: one shared run
+        value = getattr(study_loading, knob, 1.0)  # radius_scale 1: the sample as configured
+        rows.append({"knob": knob, "value": float(value), "study_setting": True, **study})
+    table = pd.DataFrame(rows).sort_values(["knob", "value"]).reset_index(drop=True)
+    reference_seconds = fmean([summary["wall_time"] for summary, _ in references.values()])
+    reference_steps = fmean([summary["steps"] for summary, _ in references.values()])
+    title = (f"Run time against error, {benchmark['rock']}, mean over packing seeds "
+             f"{', '.join(sorted(references))} (reference: {reference_seconds:.1f} s, "
+             f"{reference_steps:.0f} steps)")
+    recommended = recommend(table, benchmark["tolerance"])
+    recommendation = {"tolerance": benchmark["tolerance"], "recommended": recommended,
+                      "study_uses": {k: getattr(study_loading, k, 1.0) for k in recommended}}
+    return SweepSummary(table, title, recommendation)
 
 
 # Knobs that only change how the model is integrated.  Platen speed, checkpoint
@@ -170,7 +251,8 @@ def learning_curve(training: pd.DataFrame, verification: pd.DataFrame,
     from sklearn.ensemble import RandomForestRegressor
     from sklearn.metrics import r2_score
 
-    from failcast.learning import TARGETS, add_targets
+    from failcast.learning import add_targets
+    from failcast.quantities import TARGETS
 
     training, verification = add_targets(training), add_targets(verification)
     rows = []

@@ -3,17 +3,17 @@
 
 rule calibrate:
     input:
-        engine="results/engine/liggghts.json",
+        engine=rules.engine.output.record,
     output:
-        "results/calibration/{rock}.json",
+        report="results/calibration/{rock}.json",
+    log:
+        "logs/calibrate/{rock}.log",
+    benchmark:
+        "benchmarks/calibrate/{rock}.tsv"
     params:
         rock=rock_config,  # a changed laboratory target re-calibrates this rock only
         calibration=config["calibration"],
         loading=config["loading"],
         sample=config["sample"],
-    log:
-        "logs/calibrate/{rock}.log",
-    benchmark:
-        "benchmarks/calibrate/{rock}.tsv"
     script:
         "../scripts/calibrate.py"

@@ -1,17 +1,11 @@
 # The checkpoints of all runs of a split in one table.
 
 
-def split_runs(wildcards):
-    return run_outputs(runs_of(wildcards.split))
-
-
 rule dataset:
     input:
-        split_runs,
+        tables=split_tables,
     output:
-        "results/dataset/{split}.parquet",
-    wildcard_constraints:
-        split="training|verification",
+        table="results/dataset/{split}.parquet",
     log:
         "logs/dataset/{split}.log",
     script:

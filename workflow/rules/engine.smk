@@ -1,14 +1,13 @@
 # The project's LIGGGHTS (cached by source hash under .cache/engine).
-from failcast import engine
 
 
 rule engine:
     output:
-        "results/engine/liggghts.json",
-    params:
-        key=engine.build_key(),  # a changed engine source changes the key: rebuild, rerun
+        record="results/engine/liggghts.json",
     log:
         "logs/engine/build.log",
     threads: workflow.cores
+    params:
+        key=engine.build_key(),  # a changed engine source changes the key: rebuild, rerun
     script:
         "../scripts/build_engine.py"

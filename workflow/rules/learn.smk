@@ -4,26 +4,26 @@
 
 rule train:
     input:
-        "results/dataset/training.parquet",
+        dataset=dataset_of("training"),
     output:
-        "results/models/{target}_{protocol}.joblib",
-    params:
-        learning=config["learning"],
+        model="results/models/{target}_{protocol}.joblib",
     log:
         "logs/train/{target}_{protocol}.log",
     benchmark:
         "benchmarks/train/{target}_{protocol}.tsv"
     threads: 2
+    params:
+        learning=config["learning"],
     script:
         "../scripts/train.py"
 
 
 rule shap:
     input:
-        model="results/models/{target}_random.joblib",
-        dataset="results/dataset/training.parquet",
+        model=explained_model,
+        dataset=dataset_of("training"),
     output:
-        "results/shap/{target}.joblib",
+        values="results/shap/{target}.joblib",
     log:
         "logs/shap/{target}.log",
     benchmark:
@@ -34,9 +34,8 @@ rule shap:
 
 rule verify:
     input:
-        models=expand("results/models/{target}_{protocol}.joblib", target=TARGETS,
-                      protocol=PROTOCOLS),
-        dataset="results/dataset/verification.parquet",
+        models=all_models,
+        dataset=dataset_of("verification"),
     output:
         predictions="results/verification/predictions.parquet",
         table="results/tables/verification.md",
@@ -49,7 +48,7 @@ rule verify:
 
 rule metrics:
     input:
-        expand("results/models/{target}_{protocol}.joblib", target=TARGETS, protocol=PROTOCOLS),
+        models=all_models,
     output:
         table="results/tables/metrics.md",
         csv="results/tables/metrics.csv",

@@ -7,11 +7,6 @@ rule simulate:
     output:
         table="results/runs/{run}/checkpoints.parquet",
         summary="results/runs/{run}/macro.json",
-    params:
-        spec=run_spec,
-        rock=rock_settings,
-        loading=config["loading"],
-        sample=config["sample"],
     log:
         "logs/simulate/{run}.log",
     benchmark:
@@ -19,14 +14,10 @@ rule simulate:
     resources:
         tasks=1,
         mpi="mpirun",
+    params:
+        spec=run_spec,
+        rock=run_rock,
+        loading=config["loading"],
+        sample=config["sample"],
     script:
         "../scripts/simulate.py"
-
-
-for _rock in ROCKS:
-
-    rule:
-        name:
-            f"rock_{_rock}"
-        input:
-            rock_outputs(_rock),

@@ -143,10 +143,13 @@ properties:
       skin_fraction: {type: number, exclusiveMinimum: 0, default: 0.5, description: "neighbor skin as a fraction of r_min"}
       contact_delay: {type: integer, minimum: 1, default: 10, description: "steps from a bond's break to the neighbor rebuild that gives its pair contact"}
       stop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "stop once the stress falls below this fraction of its peak"}
+      min_stop_strain: {type: number, minimum: 0, default: 0.0, description: "... and only once the axial strain exceeds this"}
       max_steps: {type: integer, minimum: 1, default: 400000, description: "hard cap on a run's steps"}
       bond_damping: {type: number, minimum: 0, default: 0.05, description: "bond damping, fraction of critical"}
       friction: {type: number, minimum: 0, default: 0.6, description: "Coulomb friction of unbonded contacts and platens"}
       platen_stiffness: {type: number, exclusiveMinimum: 0, default: 10.0, description: "platen contact spring / an r_max bond's normal spring"}
+      restitution: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "coefficient of restitution of unbonded contacts"}
+      bending_factor: {type: number, exclusiveMinimum: 0, default: 0.5, description: "applied bending moment / (k_b x bending angle); 0.5 is ESyS-Particle's convention, 1.0 the textbook beam"}
   learning:
     description: "the Random Forests, their grid search and SHAP"
     type: object

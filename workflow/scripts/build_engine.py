@@ -1,8 +1,9 @@
 """Snakemake: build (or find) the engine and record which binary the study uses."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import record_engine
+from failcast.engine.builder import write_record
 
-record_engine(snakemake.output[0], snakemake.threads)
+write_record(snakemake.output.record, jobs=snakemake.threads)

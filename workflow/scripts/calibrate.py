@@ -1,10 +1,22 @@
 """Snakemake: calibrate one rock's micro-parameters to its laboratory ranges."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import calibrate_rock
+import json
+from pathlib import Path
 
-calibrate_rock(snakemake.input.engine, snakemake.wildcards.rock, snakemake.params.rock,
-               snakemake.params.calibration, snakemake.params.sample, snakemake.params.loading,
-               snakemake.output[0])
+from failcast.atomic import write_text
+from failcast.calibration import calibrate_rock
+from failcast.engine import binary_from_record
+
+report = calibrate_rock(
+    Path(snakemake.output.report).with_suffix(""),  # the iterations' runs go beside the report
+    snakemake.params.rock,
+    snakemake.params.calibration,
+    snakemake.params.sample,
+    snakemake.params.loading,
+    binary=binary_from_record(snakemake.input.engine),
+)
+write_text(snakemake.output.report, json.dumps(report, indent=2) + "\n")

@@ -1,8 +1,10 @@
-"""Snakemake: concatenate the runs of one split into a dataset."""
+"""Snakemake: the checkpoints of all runs of a split in one table."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import build_dataset
+from failcast.atomic import write_parquet
+from failcast.dataset import assemble
 
-build_dataset(snakemake.input, snakemake.output[0])
+write_parquet(assemble(snakemake.input.tables), snakemake.output.table)

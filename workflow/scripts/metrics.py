@@ -1,8 +1,14 @@
 """Snakemake: the Section 3.3 metrics of every model, both protocols side by side."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import metrics_tables
+from failcast import learning, tables
 
-metrics_tables(snakemake.input, snakemake.output.table, snakemake.output.csv)
+tables.write_table(
+    learning.metrics_table(learning.load_models(snakemake.input.models)),
+    snakemake.output.table,
+    snakemake.output.csv,
+    "Test metrics: paper's random split vs split by run",
+)

@@ -1,8 +1,17 @@
-"""Snakemake: one sample before and after failure (the paper's Figs. 1, 3, 5, 7)."""
+"""Snakemake: one sample before and after failure, with its bonds (Figs. 1, 3, 5, 7)."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import sample_figure
+from pathlib import Path
 
-sample_figure(snakemake.input[0], snakemake.output[0], f"{snakemake.wildcards.rock}: sample and bonds")
+from failcast.views import sample_views
+
+folder = Path(snakemake.input.summary).parent
+sample_views(
+    folder / "sample.data",
+    folder / "final.data",
+    Path(snakemake.output.figure),
+    f"{snakemake.wildcards.rock}: sample and bonds",
+)

@@ -1,8 +1,13 @@
 """Snakemake: SHAP values of one target's model on the training checkpoints."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import explain_model
+import pandas as pd
 
-explain_model(snakemake.input.model, snakemake.input.dataset, snakemake.output[0])
+from failcast import learning
+
+model = learning.load_model(snakemake.input.model)
+values, rows = learning.shap_values(model, pd.read_parquet(snakemake.input.dataset))
+learning.save_explanation(model, values, rows, snakemake.output.values)

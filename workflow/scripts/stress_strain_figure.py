@@ -1,8 +1,17 @@
-"""Snakemake: stress-strain curves of one rock's training runs (the paper's Figs. 2, 4, 6, 8)."""
+"""Snakemake: one rock's stress-strain curves (Figs. 2, 4, 6, 8)."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import stress_strain
+from pathlib import Path
 
-stress_strain(snakemake.input, snakemake.output[0], f"Stress-strain curves, {snakemake.wildcards.rock}")
+import pandas as pd
+
+from failcast import figures
+
+figures.stress_strain_figure(
+    {Path(table).parent.name: pd.read_parquet(table) for table in snakemake.input.tables},
+    snakemake.output.figure,
+    f"Stress-strain curves, {snakemake.wildcards.rock}",
+)

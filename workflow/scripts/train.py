@@ -1,9 +1,17 @@
 """Snakemake: grid-search and score one target's Random Forest under one protocol."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import train_model
+import pandas as pd
 
-train_model(snakemake.input[0], snakemake.wildcards.target, snakemake.wildcards.protocol,
-            snakemake.params.learning, snakemake.threads, snakemake.output[0])
+from failcast import learning
+
+model = learning.train_and_score(
+    learning.add_targets(pd.read_parquet(snakemake.input.dataset)),
+    snakemake.wildcards.target,
+    snakemake.wildcards.protocol,
+    learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads),
+)
+learning.save_model(model, snakemake.output.model)

@@ -1,9 +1,20 @@
-"""Snakemake: predict the verification runs and score them per run and target."""
+"""Snakemake: the trained models' predictions of the verification runs, and their scores."""
+
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.workflow_steps import verify_models
+import pandas as pd
 
-verify_models(snakemake.input.models, snakemake.input.dataset, snakemake.output.predictions,
-              snakemake.output.table, snakemake.output.csv)
+from failcast import learning, tables
+from failcast.atomic import write_parquet
+
+models = learning.load_models(snakemake.input.models)
+verification = pd.read_parquet(snakemake.input.dataset)
+write_parquet(learning.add_predictions(models, verification), snakemake.output.predictions)
+tables.write_table(
+    learning.verify(models, verification),
+    snakemake.output.table,
+    snakemake.output.csv,
+    "Verification runs: models trained on the 40 training runs",
+)

@@ -1,4 +1,4 @@
-"""Build and run the project's LIGGGHTS.
+"""Build the project's LIGGGHTS.
 
 The engine is LIGGGHTS-PUBLIC 3.8.0 from Debian's source package, mended so
 that GCC 12 compiles it, with the project's BONDGRAN package (``engine/BONDGRAN``)
@@ -24,7 +24,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
+from failcast import REPO_ROOT
+from failcast.atomic import write_text
+
 ENGINE_DIR = REPO_ROOT / "engine"
 PACKAGE_DIR = ENGINE_DIR / "BONDGRAN"
 MAKEFILE = ENGINE_DIR / "Makefile.failcast"
@@ -40,7 +42,7 @@ X86_64_V3_FLAGS = {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe",
 
 
 class EngineError(RuntimeError):
-    """The engine could not be built or a run of it failed."""
+    """The engine could not be built, or a run of it failed."""
 
 
 @dataclass(frozen=True)
@@ -319,50 +321,11 @@ def version(binary: Path) -> str:
     raise EngineError(f"{binary} printed no version line")
 
 
-def _first_error_line(text: str) -> str | None:
-    for line in text.splitlines():
-        if line.startswith("ERROR"):
-            return line.strip()
-    return None
-
-
-def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
-             variables: dict[str, object] | None = None, binary: Path | None = None,
-             timeout: float | None = None) -> Path:
-    """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
-
-    More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
-    ``srun`` on a cluster).  ``variables`` become ``-var NAME VALUE``.  A
-    failing run raises EngineError naming the log and the engine's first
-    ERROR line.
-    """
-    binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
-    if not binary.exists():
-        raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
-    deck = Path(deck).resolve()
-    log = deck.parent / f"{deck.name}.log"
-    # unbuffered screen: an error raised on one rank is printed just before
-    # MPI_Abort, which would otherwise drop it with the stdio buffer
-    command = ["stdbuf", "-o0", str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
-    for name, value in (variables or {}).items():
-        command += ["-var", name, str(value)]
-    if ranks > 1:
-        start = launcher.split()
-        if Path(start[0]).name == "mpirun":  # Open MPI: runs as root here, may share cores
-            start += ["--allow-run-as-root", "--oversubscribe"]
-        command = start + ["-n", str(ranks)] + command
-    try:
-        result = subprocess.run(command, cwd=deck.parent, capture_output=True, text=True,
-                                errors="replace", timeout=timeout)
-    except subprocess.TimeoutExpired as error:
-        raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
-    log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
-    # errors raised on one rank only reach the screen, not the log
-    error_line = _first_error_line(log_text) or _first_error_line(result.stdout)
-    if result.returncode != 0 or error_line:
-        raise EngineError(f"LIGGGHTS failed on {deck} (exit {result.returncode}): "
-                          f"{error_line or result.stderr.strip()[-300:]}; log: {log}")
-    return log
+def write_record(path: Path | str, jobs: int | None = None) -> None:
+    """Build (or find) the engine and record which binary it is, atomically."""
+    binary = build(jobs=jobs)
+    record = {"binary": str(binary), "key": build_key(), "version": version(binary)}
+    write_text(Path(path), json.dumps(record, indent=2) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,122 @@
+"""What one compression run is made of: the sample, the bond micro-parameters, the loading.
+
+Plain, validated value objects (SI units) with their defaults taken from the
+config schema, and the builders that make them from the config's sections.
+Nothing here imports the engine or the packer, so reading a config stays
+cheap.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from failcast.schema import default
+
+
+@dataclass(frozen=True)
+class Sample:
+    """A bonded cylinder's geometry and material (SI)."""
+
+    radius: float
+    height: float
+    r_min: float
+    r_max: float
+    density: float
+    seed: int
+    # bond partners: surface gap <= tolerance * smaller radius
+    gap_tolerance: float = default("sample", "gap_tolerance")
+
+    def __post_init__(self):
+        if self.density <= 0:
+            raise ValueError(f"density must be > 0, got {self.density}")
+
+    @property
+    def cross_section(self) -> float:
+        """Initial cross-section (m^2): axial stress is platen force over it."""
+        return math.pi * self.radius**2
+
+
+@dataclass(frozen=True)
+class MicroParameters:
+    """The bond's four parameters (the paper's) plus the two optional ones."""
+
+    E_b: float
+    nu_b: float
+    c_b: float
+    tan_phi_b: float
+    radius_multiplier: float = default("micro", "radius_multiplier")
+    damping: float = default("loading", "bond_damping")
+
+    def __post_init__(self):
+        for name in ("E_b", "c_b", "tan_phi_b", "radius_multiplier"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"micro-parameter {name} must be > 0, got {getattr(self, name)}")
+        # the contact model (Hertz, whose Poisson's ratio is nu_b) needs 0 <= nu_b <= 0.5
+        if not 0.0 <= self.nu_b < 0.5:
+            raise ValueError(f"micro-parameter nu_b must lie in [0, 0.5), got {self.nu_b}")
+        if self.damping < 0:
+            raise ValueError(f"micro-parameter damping must be >= 0, got {self.damping}")
+
+    def rock_parameters(self) -> dict:
+        """The parameters that describe the rock (damping is a numerical setting)."""
+        return {k: v for k, v in asdict(self).items() if k != "damping"}
+
+
+def _loading_default(key: str):
+    return default("loading", key)
+
+
+@dataclass(frozen=True)
+class Loading:
+    """How the sample is compressed and recorded (the config's ``loading`` keys)."""
+
+    platen_speed: float = _loading_default("platen_speed")
+    ramp_steps: int = _loading_default("ramp_steps")
+    dt_fraction: float = _loading_default("dt_fraction")
+    dt_safety: float = _loading_default("dt_safety")
+    checkpoint_every: int = _loading_default("checkpoint_every")
+    stop_fraction: float = _loading_default("stop_fraction")
+    min_stop_strain: float = _loading_default("min_stop_strain")
+    max_steps: int = _loading_default("max_steps")
+    skin_fraction: float = _loading_default("skin_fraction")
+    contact_delay: int = _loading_default("contact_delay")
+    friction: float = _loading_default("friction")
+    platen_stiffness: float = _loading_default("platen_stiffness")
+    restitution: float = _loading_default("restitution")
+    bending_factor: float = _loading_default("bending_factor")
+    particle_dumps: bool = False  # final.data (particles, intact bonds) for the sample views
+
+    def __post_init__(self):
+        if not 0 < self.dt_fraction:
+            raise ValueError(f"loading dt_fraction must be > 0, got {self.dt_fraction}")
+        for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
+
+
+def sample_of(geometry: dict, sample_settings: dict, seed: int | None = None) -> Sample:
+    """A rock's sample from its ``geometry`` and the config's ``sample`` section;
+    ``seed`` replaces the section's packing seed."""
+    return Sample(**geometry, seed=sample_settings["seed"] if seed is None else seed,
+                  gap_tolerance=sample_settings["gap_tolerance"])
+
+
+def micro_of(micro: dict, loading_settings: dict) -> MicroParameters:
+    """Bond micro-parameters, with the bond damping of the config's ``loading`` section."""
+    return MicroParameters(**micro, damping=loading_settings["bond_damping"])
+
+
+def loading_of(loading_settings: dict, **overrides) -> Loading:
+    """The config's ``loading`` section (less the bond damping) with ``overrides``."""
+    settings = {k: v for k, v in loading_settings.items() if k != "bond_damping"}
+    return Loading(**{**settings, **overrides})
+
+
+def run_parameters(geometry: dict, sample_settings: dict, loading_settings: dict, micro: dict,
+                   seed: int | None = None, **loading_overrides
+                   ) -> tuple[Sample, MicroParameters, Loading]:
+    """Everything one run takes, from a rock's geometry and micro-parameters and the
+    config's ``sample`` and ``loading`` sections."""
+    return (sample_of(geometry, sample_settings, seed), micro_of(micro, loading_settings),
+            loading_of(loading_settings, **loading_overrides))

@@ -1,0 +1,43 @@
+# `snakemake --cores 2 tradeoff`: run time against error of the settings that
+# trade speed for accuracy, and how R² moves with the number of runs and
+# checkpoints. Not part of the study (rule all).
+
+
+rule tradeoff_run:
+    input:
+        unpack(sweep_inputs),
+    output:
+        table="results/benchmark/runs/{point}/seed{seed}/checkpoints.parquet",
+        summary="results/benchmark/runs/{point}/seed{seed}/macro.json",
+    log:
+        "logs/tradeoff/{point}_seed{seed}.log",
+    benchmark:
+        "benchmarks/tradeoff/{point}_seed{seed}.tsv"
+    params:
+        benchmark=BENCHMARK,
+        rock=sweep_rock,
+        loading=config["loading"],
+        sample=config["sample"],
+    script:
+        "../scripts/tradeoff_run.py"
+
+
+rule tradeoff:
+    input:
+        runs=sweep_summaries,
+        training=dataset_of("training"),
+        verification=dataset_of("verification"),
+    output:
+        table="results/benchmark/tradeoff.md",
+        csv="results/benchmark/tradeoff.csv",
+        pareto="results/benchmark/pareto.png",
+        recommended="results/benchmark/recommended.json",
+        curve="results/benchmark/learning_curve.md",
+        curve_csv="results/benchmark/learning_curve.csv",
+    log:
+        "logs/tradeoff/summary.log",
+    params:
+        benchmark=BENCHMARK,
+        loading=config["loading"],
+    script:
+        "../scripts/tradeoff.py"

@@ -1,0 +1,41 @@
+"""Snakemake: the trade-off table, Pareto plot, recommended settings and learning curve."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from failcast import tables, tradeoff
+from failcast.atomic import write_text
+from failcast.parameters import loading_of
+
+# results/benchmark/runs/<point>/seed<N>/macro.json
+runs = {}
+for summary in map(Path, snakemake.input.runs):
+    runs.setdefault(summary.parent.parent.name, {})[summary.parent.name] = (
+        json.loads(summary.read_text()),
+        pd.read_parquet(summary.parent / "checkpoints.parquet"),
+    )
+benchmark = snakemake.params.benchmark
+sweep = tradeoff.summarise(runs, benchmark, loading_of(snakemake.params.loading))
+tables.write_table(sweep.table, snakemake.output.table, snakemake.output.csv, sweep.title)
+tradeoff.pareto_figure(sweep.table, snakemake.output.pareto, benchmark["tolerance"])
+write_text(
+    snakemake.output.recommended, json.dumps(sweep.recommendation, indent=2, default=float) + "\n"
+)
+curve = tradeoff.learning_curve(
+    pd.read_parquet(snakemake.input.training),
+    pd.read_parquet(snakemake.input.verification),
+    benchmark["runs_per_rock"],
+    benchmark["checkpoint_strides"],
+)
+tables.write_table(
+    curve,
+    snakemake.output.curve,
+    snakemake.output.curve_csv,
+    "Verification R² against training runs per rock and checkpoint stride",
+)
