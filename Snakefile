@@ -23,10 +23,17 @@ include: "workflow/rules/tradeoff.smk"
 rule all:
     default_target: True
     input:
-        final_outputs(),
+        final_outputs("paper"),
 
 
-# one target per rock: `snakemake --cores 2 rock_rock1`
+# the generalisation design beside the paper's: `snakemake --cores 2 generalise`
+rule generalise:
+    input:
+        final_outputs("generalise"),
+        rules.design_comparison.output,
+
+
+# one target per rock (paper design): `snakemake --cores 2 rock_rock1`
 for rock_id in ROCKS:
 
     rule:

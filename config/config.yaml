@@ -90,7 +90,9 @@ rocks:
 
 study:
   training_runs: 10
-  spread: {E_b: 0.01, c_b: 0.02}   # relative half-widths of the training draws
+  designs:   # relative half-widths of the draws (failcast.study)
+    paper: {spread: from_paper}                # each rock's ranges in its paper section
+    generalise: {spread: {E_b: 0.01, c_b: 0.02}}
   seed: 2024
 
 calibration:

@@ -7,7 +7,9 @@ sample:
   geometry_override: {radius: 1.5e-3, height: 6.0e-3, r_min: 0.3e-3, r_max: 0.6e-3}
 study:
   training_runs: 4
-  spread: {E_b: 0.01, c_b: 0.02}
+  designs:   # relative half-widths of the draws (failcast.study)
+    paper: {spread: from_paper}                # each rock's ranges in its paper section
+    generalise: {spread: {E_b: 0.01, c_b: 0.02}}
   seed: 2024
 calibration:
   enabled: true

@@ -33,23 +33,30 @@ def snakemake(workdir: Path, *extra: str, **kwargs) -> subprocess.CompletedProce
     return subprocess.run(command, cwd=REPO, capture_output=True, text=True, **kwargs)
 
 
+DESIGNS = ["paper", "generalise"]
+
+
 def expected_outputs(workdir: Path) -> list[Path]:
     names = ["metrics", "verification", "paper_vs_failcast"]
     rocks = ["rock1", "rock2", "rock3", "rock4"]
-    files = [f"results/tables/{n}.{e}" for n in names for e in ("md", "csv")]
-    files += [f"results/tables/table_{r}.{e}" for r in rocks for e in ("md", "csv")]
-    files += [f"results/figures/{kind}_{r}.png" for kind in ("stress_strain", "sample")
-              for r in rocks]
-    files += [f"results/figures/{f}.png" for f in ("predicted_vs_actual", "shap",
-                                                   "verification_axial_stress",
-                                                   "verification_time_to_failure_ms")]
+    files = ["results/tables/designs.md", "results/tables/designs.csv"]
+    for design in DESIGNS:
+        results = f"results/{design}"
+        files += [f"{results}/tables/{n}.{e}" for n in names for e in ("md", "csv")]
+        files += [f"{results}/tables/table_{r}.{e}" for r in rocks for e in ("md", "csv")]
+        files += [f"{results}/figures/{kind}_{r}.png" for kind in ("stress_strain", "sample")
+                  for r in rocks]
+        files += [f"{results}/figures/{f}.png" for f in ("predicted_vs_actual", "shap",
+                                                         "verification_axial_stress",
+                                                         "verification_time_to_failure_ms")]
     return [workdir / f for f in files]
 
 
 @pytest.fixture(scope="module")
 def smoke(tmp_path_factory, liggghts):
+    """Both designs: the default target (the paper's) and `generalise`."""
     workdir = tmp_path_factory.mktemp("smoke")
-    result = snakemake(workdir, timeout=1500)
+    result = snakemake(workdir, "all", "generalise", timeout=2400)
     assert result.returncode == 0, result.stderr[-3000:]
     return workdir
 
@@ -61,38 +68,59 @@ def test_every_table_and_figure_is_written(smoke):
             assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_datasets_have_the_schema(smoke):
+@pytest.mark.parametrize("design", DESIGNS)
+def test_datasets_have_the_schema(smoke, design):
     smoke_config = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
     runs_per_rock = smoke_config["study"]["training_runs"]
-    training = pd.read_parquet(smoke / "results/dataset/training.parquet")
-    verification = pd.read_parquet(smoke / "results/dataset/verification.parquet")
+    training = pd.read_parquet(smoke / f"results/{design}/dataset/training.parquet")
+    verification = pd.read_parquet(smoke / f"results/{design}/dataset/verification.parquet")
     for table in (training, verification):
-        for column in ["run", "rock", "split", "step", "time", "strain", "stress",
+        for column in ["run", "rock", "split", "design", "step", "time", "strain", "stress",
                        "time_to_failure", *FEATURES]:
             assert column in table.columns
         assert table[FEATURES].notna().all().all()
+        assert set(table.design) == {design}
     assert training.run.nunique() == 4 * runs_per_rock
     assert set(training.split) == {"training"} and set(verification.split) == {"verification"}
     assert not set(training.run) & set(verification.run)
 
 
-def test_metrics_are_finite_and_verification_covers_all_eight_tests(smoke):
-    metrics = pd.read_csv(smoke / "results/tables/metrics.csv")
+def test_the_paper_design_shares_one_sample_per_rock_and_generalise_packs_per_run(smoke):
+    for design, shared in (("paper", True), ("generalise", False)):
+        samples: dict[str, list[bytes]] = {}
+        for summary in (smoke / f"results/{design}/runs").glob("*/macro.json"):
+            rock = json.loads(summary.read_text())["rock"]
+            samples.setdefault(rock, []).append((summary.parent / "sample.data").read_bytes())
+        assert len(samples) == 4
+        for rock, files in samples.items():
+            distinct = len(set(files))
+            assert distinct == (1 if shared else len(files)), (design, rock, distinct)
+
+
+@pytest.mark.parametrize("design", DESIGNS)
+def test_metrics_are_finite_and_verification_covers_all_eight_tests(smoke, design):
+    metrics = pd.read_csv(smoke / f"results/{design}/tables/metrics.csv")
     assert set(zip(metrics.target, metrics.protocol)) == {
         (t, p) for t in ("axial_stress", "time_to_failure_ms") for p in ("random", "grouped")}
     numeric = metrics.filter(regex="^(cv|holdout)_")
     assert numeric.notna().all().all()
     # the grouped protocol never shares a run between training and hold-out
     assert (metrics[metrics.protocol == "grouped"].shared_runs == 0).all()
-    verification = pd.read_csv(smoke / "results/tables/verification.csv")
+    verification = pd.read_csv(smoke / f"results/{design}/tables/verification.csv")
     tests = {run.split("_")[1] for run in verification.run}
     assert tests == {f"test{r}{k}" for r in range(1, 5) for k in (1, 2)}
     assert verification[["r2", "mae", "mse"]].notna().all().all()
     assert len(verification) == 8 * 2 * 2
 
 
+def test_the_design_comparison_has_both_designs_side_by_side(smoke):
+    table = pd.read_csv(smoke / "results/tables/designs.csv")
+    assert {"paper", "generalise"} <= set(table.columns)
+    assert table[["paper", "generalise"]].notna().all().all()
+
+
 def test_a_second_invocation_has_nothing_to_do(smoke):
-    again = snakemake(smoke, "--dry-run")
+    again = snakemake(smoke, "--dry-run", "all", "generalise")
     assert again.returncode == 0
     assert "Nothing to be done" in again.stdout + again.stderr
 
@@ -104,8 +132,10 @@ def finished_runs(snakemake_log: Path) -> set[str]:
         line = line.strip()
         if line.startswith("jobid: "):
             jobid = line.split()[1]
-        elif line.startswith("wildcards: run=") and jobid is not None:
-            run_of_job[jobid] = line.split("=", 1)[1]
+        elif line.startswith("wildcards: ") and jobid is not None:
+            values = dict(item.split("=", 1) for item in line[len("wildcards: "):].split(", "))
+            if "run" in values:
+                run_of_job[jobid] = values["run"]
         elif line.startswith("Finished jobid: ") and "(Rule: simulate)" in line:
             finished.add(run_of_job[line.split()[2]])
     return finished
@@ -119,7 +149,7 @@ def test_an_interrupted_run_resumes_without_recomputing(tmp_path, liggghts):
             ["snakemake", "--profile", str(REPO / "profiles" / "smoke"), "--directory",
              str(workdir), "--cores", "1"], cwd=REPO, stdout=log, stderr=subprocess.STDOUT,
             start_new_session=True)
-    runs = workdir / "results" / "runs"
+    runs = workdir / "results" / "paper" / "runs"
     deadline = time.time() + 600
     while time.time() < deadline and len(finished_runs(snakemake_log)) < 2:
         time.sleep(0.5)

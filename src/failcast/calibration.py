@@ -111,7 +111,8 @@ def next_micro(micro: MicroParameters, history: dict[str, list[tuple[float, floa
 
 
 def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loading,
-              targets: Targets, *, max_runs: int = 8, binary: Path | None = None) -> dict:
+              targets: Targets, *, max_runs: int = 8, sample_file: Path | None = None,
+              binary: Path | None = None) -> dict:
     """Iterate compressions until E, UCS and Poisson's ratio meet their targets.
 
     Parameters
@@ -125,6 +126,9 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
         E and UCS (Pa) and Poisson's ratio to reach, with their tolerances.
     max_runs : int
         Compressions allowed.
+    sample_file : Path, optional
+        The packed sample to calibrate on (the one the study's runs share);
+        by default ``sample`` is packed for every iteration.
     binary : Path, optional
         The LIGGGHTS binary; by default the one built from the current sources.
 
@@ -149,7 +153,7 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
     unreachable: dict = {}  # Poisson's ratio left at nu_b's bound ("closest")
     for run in range(1, max_runs + 1):
         result = run_compression(folder / f"iteration_{run:02d}", sample, micro, loading,
-                                 binary=binary)
+                                 sample_file=sample_file, binary=binary)
         summary = result.summary
         misses = targets.misses(summary)
         iterations.append({"run": run, "micro": micro.rock_parameters(),
@@ -177,9 +181,11 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
 
 
 def calibrate_rock(folder: Path, rock: dict, settings: dict, sample_settings: dict,
-                   loading_settings: dict, *, binary: Path | None = None) -> dict:
+                   loading_settings: dict, *, sample_file: Path | None = None,
+                   binary: Path | None = None) -> dict:
     """Calibrate one rock of the config, from its micro-parameters to the middle of
-    its laboratory ranges, with the config's ``calibration`` ``settings``."""
+    its laboratory ranges, with the config's ``calibration`` ``settings``, on
+    ``sample_file`` (by default its reference packing, packed per iteration)."""
     targets = Targets.middle_of(rock["laboratory"],
                                 relative_tolerance=settings["relative_tolerance"],
                                 poisson_tolerance=settings["poisson_tolerance"],
@@ -187,7 +193,7 @@ def calibrate_rock(folder: Path, rock: dict, settings: dict, sample_settings: di
     sample, micro, loading = run_parameters(rock["geometry"], sample_settings, loading_settings,
                                             rock["micro"])
     return calibrate(folder, sample, micro, loading, targets, max_runs=settings["max_runs"],
-                     binary=binary)
+                     sample_file=sample_file, binary=binary)
 
 
 def rock_micro(rock: dict, calibration_report: Path | str | None) -> dict:

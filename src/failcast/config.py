@@ -14,6 +14,7 @@ import yaml
 
 from failcast import REPO_ROOT
 from failcast.schema import SCHEMA_PATH
+from failcast.study import DESIGNS, design_spread
 
 DEFAULT_CONFIG = REPO_ROOT / "config" / "config.yaml"
 
@@ -39,6 +40,12 @@ def validate(config: dict) -> dict:
         if geometry["r_min"] > geometry["r_max"]:
             raise ConfigError(f"rocks.{rock_id}.geometry: radius range inverted "
                               f"(r_min {geometry['r_min']} > r_max {geometry['r_max']})")
+        for design in DESIGNS:
+            try:
+                design_spread(config, design, rock)
+            except ValueError as error:
+                raise ConfigError(f"study.designs.{design}.spread for rocks.{rock_id}: "
+                                  f"{error}") from None
     return config
 
 

@@ -8,12 +8,12 @@ from pathlib import Path
 import pandas as pd
 
 # what a row takes from its run's macro.json
-RUN_LABELS = ("run", "rock", "split", "kind")
+RUN_LABELS = ("run", "rock", "split", "kind", "design")
 
 
 def assemble(tables: list[Path | str]) -> pd.DataFrame:
     """The checkpoint tables (``<run>/checkpoints.parquet``) one under the other, each
-    row labelled with the run, rock, split and kind its ``macro.json`` names."""
+    row labelled with the run, rock, split, kind and design its ``macro.json`` names."""
     parts = []
     for table in tables:
         summary = json.loads((Path(table).parent / "macro.json").read_text())

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -27,6 +28,7 @@ import pandas as pd
 
 from failcast import engine, packing
 from failcast.atomic import write_parquet, write_text
+from failcast.datafile import read_data_file
 from failcast.deck import render, write_platen_stl
 from failcast.macro import macro_properties, with_time_to_failure
 from failcast.parameters import Loading, MicroParameters, Sample
@@ -41,17 +43,24 @@ class RunResult:
     summary: dict
 
 
-def build_sample(sample: Sample, data_file: Path) -> dict:
-    """Pack, bond and write the cylinder; return its statistics."""
+def pack_sample(sample: Sample, data_file: Path) -> None:
+    """Pack and bond the cylinder; write it as a LIGGGHTS data file."""
     packed = packing.pack_cylinder(sample.radius, sample.height, sample.r_min, sample.r_max,
                                    sample.seed)
     bonds = packing.find_bonds(packed, sample.gap_tolerance)
     packing.write_liggghts_data(data_file, packed, bonds, sample.density)
-    degree = np.bincount(bonds.ravel(), minlength=len(packed.radii))
+
+
+def sample_statistics(data_file: Path, sample: Sample) -> dict:
+    """Particles, bonds, solid fraction and coordination of a packed sample's data file."""
+    spheres = read_data_file(data_file)
+    particles, bonds = len(spheres.radii), spheres.bonds
+    cylinder = packing.Packing(spheres.positions, spheres.radii, sample.radius, sample.height)
+    degree = np.bincount(bonds.ravel(), minlength=particles)
     return {
-        "particles": int(len(packed.radii)), "bonds": int(len(bonds)),
-        "solid_fraction": packed.solid_fraction(),
-        "coordination_number": packing.coordination_number(len(packed.radii), bonds),
+        "particles": particles, "bonds": int(len(bonds)),
+        "solid_fraction": cylinder.solid_fraction(),
+        "coordination_number": packing.coordination_number(particles, bonds),
         "max_bonds_per_particle": int(degree.max()),
     }
 
@@ -108,9 +117,10 @@ def read_checkpoints(path: Path) -> pd.DataFrame:
 
 
 def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
-                    *, ranks: int = 1, launcher: str = "mpirun", timeout: float | None = None,
+                    *, sample_file: Path | None = None, ranks: int = 1,
+                    launcher: str = "mpirun", timeout: float | None = None,
                     labels: dict | None = None, binary: Path | None = None) -> RunResult:
-    """Pack, bond and compress one sample in LIGGGHTS until it has failed.
+    """Compress one bonded sample in LIGGGHTS until it has failed.
 
     Parameters
     ----------
@@ -121,6 +131,9 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
         The cylinder (m, kg/m^3), the bond micro-parameters (Pa, -) and the
         loading (platen speed in m/s, time step as a fraction of the critical
         step, checkpoint interval in steps ...).
+    sample_file : Path, optional
+        The sample, packed and bonded (``pack_sample``); by default ``sample``
+        is packed here.
     ranks : int
         MPI ranks for LIGGGHTS, started with ``launcher -n ranks`` when above 1.
     launcher : str
@@ -154,7 +167,12 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     folder.mkdir(parents=True, exist_ok=True)
     for finished in ("checkpoints.parquet", "macro.json"):
         (folder / finished).unlink(missing_ok=True)
-    stats = build_sample(sample, folder / "sample.data")
+    data_file = folder / "sample.data"
+    if sample_file is None:
+        pack_sample(sample, data_file)
+    else:
+        shutil.copyfile(sample_file, data_file)
+    stats = sample_statistics(data_file, sample)
     deck = render_compression_deck(folder, sample, stats, micro, loading)
     (folder / "checkpoints.txt").unlink(missing_ok=True)
     started = time.perf_counter()

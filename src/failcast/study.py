@@ -1,14 +1,24 @@
-"""The study's runs: which simulations exist and with what parameters.
+"""The study's runs: which simulations exist and with what parameters, under two designs.
 
 Per rock, ``training_runs`` training runs draw each varied micro-parameter
-uniformly within +-``spread`` (relative) of the rock's micro-parameters and
-pack a new sample (seed = the rock's sample seed + run index); the paper's
-ten samples per rock differ the same two ways.  Two verification runs per
-rock: ``test<R>1`` is drawn like a training run but with an unseen packing
-and unseen parameters (slightly modified); ``test<R>2`` multiplies one
-micro-parameter by the rock's stated factor so that one macro-property
-clearly differs (significantly modified).  Everything follows from the
-config and its seeds, so the plan is the same on every machine.
+uniformly within +-spread (relative) of the rock's calibrated
+micro-parameters; two verification runs follow: ``test<R>1`` is drawn the
+same way (slightly modified, unseen parameters) and ``test<R>2`` multiplies
+one micro-parameter by the rock's stated factor so that one macro-property
+clearly differs (significantly modified).  The designs ask two questions:
+
+- ``paper`` (the default): does the paper's result reproduce?  As in the
+  paper, all runs of a rock share one packing, the one its calibration ran
+  on (seed ``sample.seed``), and the draws stay within the paper's relative
+  ranges (spread ``from_paper``: each rock's own E_b and c_b ranges, e.g.
+  +-0.17 % and +-0.67 % for rock 1), so the verification runs are
+  near-duplicates of the training runs, as the paper's test<R>1 were.
+- ``generalise``: does the method carry to a new sample?  Every run packs a
+  sample of its own (training seeds ``sample.seed + index``, verification
+  seeds clear of them), with wider draws.
+
+Everything follows from the config and its seeds, so the plan is the same on
+every machine.
 """
 
 from __future__ import annotations
@@ -17,7 +27,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+DESIGNS = ("paper", "generalise")
 VERIFICATION_SEED_OFFSET = 100  # packing seeds of verification runs: clear of training ones
+FROM_PAPER = "from_paper"  # a spread read from each rock's reported ranges
+VARIED = ("E_b", "c_b")  # what the paper's ranges vary
 
 
 @dataclass(frozen=True)
@@ -29,6 +42,7 @@ class RunSpec:
     seed: int  # packing seed
     factors: dict  # micro-parameter -> factor on the rock's (possibly calibrated) value
     particle_dumps: bool  # per-particle views for the sample figures
+    design: str = "paper"
 
     def micro(self, base: dict) -> dict:
         """This run's micro-parameters, given the rock's."""
@@ -36,21 +50,41 @@ class RunSpec:
 
     def labels(self) -> dict:
         """What the run's summary records of its place in the study."""
-        return {"run": self.run_id, "rock": self.rock, "split": self.split, "kind": self.kind}
+        return {"run": self.run_id, "rock": self.rock, "split": self.split, "kind": self.kind,
+                "design": self.design}
+
+
+def paper_spread(rock: dict) -> dict:
+    """Relative half-widths of the E_b and c_b ranges the paper reports for a rock."""
+    reported = rock.get("paper", {})
+    missing = [name for name in VARIED if name not in reported]
+    if missing:
+        raise ValueError(f"spread {FROM_PAPER!r} needs the rock's paper.{' and paper.'.join(missing)}")
+    return {name: (reported[name][1] - reported[name][0]) / (reported[name][1] + reported[name][0])
+            for name in VARIED}
+
+
+def design_spread(config: dict, design: str, rock: dict) -> dict:
+    """The relative half-widths of a design's draws for one rock."""
+    spread = config["study"]["designs"][design]["spread"]
+    return paper_spread(rock) if spread == FROM_PAPER else spread
 
 
 def _drawn_factors(spread: dict, rng: np.random.Generator) -> dict:
     return {name: 1 + spread[name] * rng.uniform(-1, 1) for name in sorted(spread)}
 
 
-def plan(config: dict) -> dict[str, RunSpec]:
-    """All runs of the study.
+def plan(config: dict, design: str = "paper") -> dict[str, RunSpec]:
+    """All runs of the study under one design.
 
     Parameters
     ----------
     config : dict
         A validated configuration (``failcast.config.validate``): its ``rocks``,
         ``study`` and ``sample`` sections are read.
+    design : str
+        ``"paper"`` (one shared packing per rock, the paper's ranges) or
+        ``"generalise"`` (a packing per run); see the module's notes.
 
     Returns
     -------
@@ -66,23 +100,28 @@ def plan(config: dict) -> dict[str, RunSpec]:
     >>> runs["rock1_test12"].factors
     {'c_b': 1.3}
     """
+    if design not in DESIGNS:
+        raise ValueError(f"unknown design {design!r}; choose one of {', '.join(DESIGNS)}")
     study = config["study"]
+    base_seed = config["sample"]["seed"]
+    shared_packing = design == "paper"
     runs: dict[str, RunSpec] = {}
     for number, (rock_id, rock) in enumerate(config["rocks"].items(), start=1):
         # one generator per rock: adding a rock leaves the others' draws alone
         rng = np.random.default_rng([study["seed"], number])
-        base_seed = config["sample"]["seed"]
+        spread = design_spread(config, design, rock)
         for index in range(study["training_runs"]):
             run_id = f"{rock_id}_train{index + 1:02d}"
-            runs[run_id] = RunSpec(run_id, rock_id, "training", "training", base_seed + index,
-                                   _drawn_factors(study["spread"], rng),
-                                   particle_dumps=index == 0)
-        slightly = _drawn_factors(study["spread"], rng)
+            runs[run_id] = RunSpec(run_id, rock_id, "training", "training",
+                                   base_seed if shared_packing else base_seed + index,
+                                   _drawn_factors(spread, rng), particle_dumps=index == 0,
+                                   design=design)
+        slightly = _drawn_factors(spread, rng)
         significantly = dict(rock["significant_change"])
         for suffix, kind, factors in (("1", "slightly modified", slightly),
                                       ("2", "significantly modified", significantly)):
             run_id = f"{rock_id}_test{number}{suffix}"
-            runs[run_id] = RunSpec(run_id, rock_id, "verification", kind,
-                                   base_seed + VERIFICATION_SEED_OFFSET + int(suffix), factors,
-                                   particle_dumps=False)
+            seed = base_seed if shared_packing else base_seed + VERIFICATION_SEED_OFFSET + int(suffix)
+            runs[run_id] = RunSpec(run_id, rock_id, "verification", kind, seed, factors,
+                                   particle_dumps=False, design=design)
     return runs

@@ -28,21 +28,37 @@ def _span(values, scale: float, digits: int = 4) -> str:
     return f"{low:.{digits}g} - {high:.{digits}g}"
 
 
-def _inside(values, bounds) -> str:
-    if bounds is None:
-        return ""
+def _inside_mask(values, bounds) -> np.ndarray:
     low, high = bounds
     values = np.asarray(values, dtype=float)
     # a single laboratory value ("~0.52 %") is given as [v, v]: allow 10 % around it
     if low == high:
         low, high = 0.9 * low, 1.1 * high
-    inside = (values >= low) & (values <= high)
-    return "all" if inside.all() else f"{inside.sum()} of {len(values)}"
+    return (values >= low) & (values <= high)
+
+
+def _inside(values, bounds) -> str:
+    if bounds is None:
+        return ""
+    inside = _inside_mask(values, bounds)
+    return "all" if inside.all() else f"{inside.sum()} of {len(inside)}"
+
+
+def _outside(summaries: list[dict], name: str, bounds) -> str:
+    """The runs whose ``name`` lies outside ``bounds``, by run id."""
+    if bounds is None:
+        return ""
+    inside = _inside_mask([s[name] for s in summaries], bounds)
+    return ", ".join(s.get("run", "?") for s, ok in zip(summaries, inside) if not ok)
 
 
 def rock_table(rock: dict, summaries: list[dict]) -> pd.DataFrame:
-    """The paper's Table 1-4 for one rock, over its training runs."""
+    """The paper's Table 1-4 for one rock, over its training runs, with the runs
+    whose macro-parameters fall outside the laboratory ranges named."""
     geometry, lab, paper = rock["geometry"], rock["laboratory"], rock.get("paper", {})
+    # both platens close: the stroke rate is twice a platen's speed (the paper's
+    # "0.2 mm/s" is in its mm-ms units: 0.2 mm/ms = 0.2 m/s)
+    stroke = [2 * s["loading"]["platen_speed"] for s in summaries]
     rows = [
         ("geometry", "cylinder height", "mm", "", "", f"{geometry['height'] * 1e3:g}", ""),
         ("geometry", "cylinder radius", "mm", "", "", f"{geometry['radius'] * 1e3:g}", ""),
@@ -57,21 +73,25 @@ def rock_table(rock: dict, summaries: list[dict]) -> pd.DataFrame:
          _span([s["solid_fraction"] for s in summaries], 1, 3), ""),
         ("geometry", "time step", "s", "", f"{paper['time_step']:.4g}" if "time_step" in paper else "",
          _span([s["time_step"] for s in summaries], 1, 4), ""),
+        ("geometry", "stroke rate", "m/s", "", "0.2", _span(stroke, 1, 3), ""),
         ("geometry", "run time (one core)", "s", "", f"{paper.get('computational_time', '')}",
          _span([s["wall_time"] for s in summaries], 1, 3), ""),
     ]
+    rows = [(*row, "") for row in rows]
     for name, (label, unit, scale) in MICRO.items():
         paper_value = _span(paper[name], scale) if name in paper else ""
         rows.append(("micro-parameters", label, unit, "", paper_value,
-                     _span([s["micro"][name] for s in summaries], scale), ""))
+                     _span([s["micro"][name] for s in summaries], scale), "", ""))
     for name, (label, unit, scale) in MACRO.items():
         values = [s[name] for s in summaries]
         rows.append(("macro-parameters", label, unit,
                      _span(lab[name], scale) if name in lab else "",
                      _span(paper[name], scale) if name in paper else "",
-                     _span(values, scale), _inside(values, lab.get(name))))
+                     _span(values, scale), _inside(values, lab.get(name)),
+                     _outside(summaries, name, lab.get(name))))
     return pd.DataFrame(rows, columns=["group", "quantity", "unit", "laboratory", "paper (ESyS)",
-                                       "failcast", "failcast runs inside lab range"])
+                                       "failcast", "failcast runs inside lab range",
+                                       "runs outside"])
 
 
 def write_table(table: pd.DataFrame, markdown: Path, csv: Path, title: str = "") -> None:
@@ -121,3 +141,48 @@ def paper_vs_failcast(metrics: pd.DataFrame, verification: pd.DataFrame, summari
                          "laboratory": _span(rock["laboratory"][name], scale)
                          if name in rock["laboratory"] else ""})
     return pd.DataFrame(rows).fillna("")
+
+
+def design_comparison(metrics: dict[str, pd.DataFrame], verification: dict[str, pd.DataFrame],
+                      summaries: dict[str, list[dict]], config: dict) -> pd.DataFrame:
+    """The study's answers under each design side by side: learning scores,
+    per-run verification R² (median and worst), and per rock the particle counts
+    and the training runs inside the laboratory ranges.
+
+    Each argument maps a design name to that design's metrics table, verification
+    table and run summaries."""
+    designs = list(metrics)
+    rows = []
+    for target in metrics[designs[0]].target.unique():
+        for protocol in ("random", "grouped"):
+            row = {"section": "learning (cross-validated R²)", "item": f"{target}, {protocol} split"}
+            for design in designs:
+                found = metrics[design][(metrics[design].target == target)
+                                        & (metrics[design].protocol == protocol)]
+                row[design] = (_mean_std(found.cv_r2_mean.iloc[0], found.cv_r2_std.iloc[0])
+                               if len(found) else "")
+            rows.append(row)
+            row = {"section": "verification R² per run", "item": f"{target}, {protocol} split"}
+            for design in designs:
+                scores = verification[design][(verification[design].target == target)
+                                              & (verification[design].protocol == protocol)].r2
+                row[design] = (f"median {scores.median():.3g}, worst {scores.min():.3g}"
+                               if len(scores) else "")
+            rows.append(row)
+    for rock_id, rock in config["rocks"].items():
+        training = {design: [s for s in summaries[design]
+                             if s.get("rock") == rock_id and s.get("split") == "training"]
+                    for design in designs}
+        row = {"section": f"{rock_id} samples", "item": "particles (training runs)"}
+        row.update({design: _span([s["particles"] for s in runs], 1, 6) if runs else ""
+                    for design, runs in training.items()})
+        rows.append(row)
+        for name, (label, _, _) in MACRO.items():
+            if name not in rock["laboratory"] or name == "critical_strain":
+                continue
+            row = {"section": f"{rock_id} samples",
+                   "item": f"training runs with {label} inside the laboratory range"}
+            row.update({design: _inside([s[name] for s in runs], rock["laboratory"][name])
+                        if runs else "" for design, runs in training.items()})
+            rows.append(row)
+    return pd.DataFrame(rows)

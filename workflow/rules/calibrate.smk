@@ -3,7 +3,7 @@
 
 rule calibrate:
     input:
-        engine=rules.engine.output.record,
+        unpack(calibration_inputs),
     output:
         report="results/calibration/{rock}.json",
     log:

@@ -5,15 +5,18 @@ from failcast import engine, study, tradeoff
 from failcast.quantities import PROTOCOLS, TARGETS
 
 configuration.validate(config)
-RUNS = study.plan(config)
+DESIGNS = study.DESIGNS
+RUNS = {design: study.plan(config, design) for design in DESIGNS}
 ROCKS = list(config["rocks"])
+RUN_IDS = sorted({run for plan in RUNS.values() for run in plan})
 SPLITS = ["training", "verification"]
 BENCHMARK = config["benchmark"]
 SWEEP_POINTS = tradeoff.sweep_points(BENCHMARK)
 
 
 wildcard_constraints:
-    run="|".join(RUNS),
+    design="|".join(DESIGNS),
+    run="|".join(RUN_IDS),
     rock="|".join(ROCKS),
     split="|".join(SPLITS),
     target="|".join(TARGETS),
@@ -22,19 +25,27 @@ wildcard_constraints:
     seed=r"\d+",
 
 
-# ---- runs of the study
+# ---- samples and runs of the study
 
 
-def runs_of(split, rock=None):
-    return [r.run_id for r in RUNS.values() if r.split == split and rock in (None, r.rock)]
+def packed_sample(rock, seed):
+    return rules.pack.output.data.format(rock=rock, seed=seed)
 
 
-def run_tables(run_ids):
-    return expand(rules.simulate.output.table, run=run_ids)
+def rock_geometry(wildcards):
+    return config["rocks"][wildcards.rock]["geometry"]
 
 
-def run_summaries(run_ids):
-    return expand(rules.simulate.output.summary, run=run_ids)
+def runs_of(design, split, rock=None):
+    return [r.run_id for r in RUNS[design].values() if r.split == split and rock in (None, r.rock)]
+
+
+def run_tables(design, run_ids):
+    return expand(rules.simulate.output.table, design=design, run=run_ids)
+
+
+def run_summaries(design, run_ids):
+    return expand(rules.simulate.output.summary, design=design, run=run_ids)
 
 
 def engine_and_calibration(rock):
@@ -45,6 +56,14 @@ def engine_and_calibration(rock):
     return inputs
 
 
+def calibration_inputs(wildcards):
+    """The engine and the packing the rock's runs of the paper design share."""
+    return {
+        "engine": rules.engine.output.record,
+        "sample": packed_sample(wildcards.rock, config["sample"]["seed"]),
+    }
+
+
 def simulated_rock(rock):
     """What a simulation takes from a rock's config: a change reruns only its runs."""
     settings = config["rocks"][rock]
@@ -52,15 +71,16 @@ def simulated_rock(rock):
 
 
 def simulation_inputs(wildcards):
-    return engine_and_calibration(RUNS[wildcards.run].rock)
+    spec = run_spec(wildcards)
+    return {**engine_and_calibration(spec.rock), "sample": packed_sample(spec.rock, spec.seed)}
 
 
 def run_spec(wildcards):
-    return RUNS[wildcards.run]
+    return RUNS[wildcards.design][wildcards.run]
 
 
 def run_rock(wildcards):
-    return simulated_rock(RUNS[wildcards.run].rock)
+    return simulated_rock(run_spec(wildcards).rock)
 
 
 def rock_config(wildcards):
@@ -68,76 +88,95 @@ def rock_config(wildcards):
 
 
 def split_tables(wildcards):
-    return run_tables(runs_of(wildcards.split))
+    return run_tables(wildcards.design, runs_of(wildcards.design, wildcards.split))
 
 
-def dataset_of(split):
-    return rules.dataset.output.table.format(split=split)
+def split_summaries(wildcards):
+    return run_summaries(wildcards.design, runs_of(wildcards.design, wildcards.split))
+
+
+def dataset_of(split, design=None):
+    """The data set of a split: of the rule's own design, or of the one named."""
+
+    def path(wildcards):
+        return rules.dataset.output.table.format(design=design or wildcards.design, split=split)
+
+    return path
 
 
 # ---- learning
 
 
 def all_models(wildcards):
-    return expand(rules.train.output.model, target=TARGETS, protocol=PROTOCOLS)
+    return expand(
+        rules.train.output.model, design=wildcards.design, target=TARGETS, protocol=PROTOCOLS
+    )
 
 
 def explained_model(wildcards):
     """SHAP explains the model of the paper's protocol."""
-    return rules.train.output.model.format(target=wildcards.target, protocol="random")
+    return rules.train.output.model.format(
+        design=wildcards.design, target=wildcards.target, protocol="random"
+    )
 
 
 def all_explanations(wildcards):
-    return expand(rules.shap.output.values, target=TARGETS)
+    return expand(rules.shap.output.values, design=wildcards.design, target=TARGETS)
 
 
 # ---- figures and tables
 
 
 def rock_training_tables(wildcards):
-    return run_tables(runs_of("training", wildcards.rock))
+    return run_tables(wildcards.design, runs_of(wildcards.design, "training", wildcards.rock))
 
 
 def rock_training_summaries(wildcards):
-    return run_summaries(runs_of("training", wildcards.rock))
+    return run_summaries(wildcards.design, runs_of(wildcards.design, "training", wildcards.rock))
 
 
 def training_summaries(wildcards):
-    return run_summaries(runs_of("training"))
+    return run_summaries(wildcards.design, runs_of(wildcards.design, "training"))
 
 
 def first_training_summary(wildcards):
     """The run whose final state the sample figure shows (it writes one, see study.plan)."""
-    return rules.simulate.output.summary.format(run=runs_of("training", wildcards.rock)[0])
+    first = runs_of(wildcards.design, "training", wildcards.rock)[0]
+    return rules.simulate.output.summary.format(design=wildcards.design, run=first)
 
 
-def rock_outputs(rock):
+def rock_outputs(rock, design="paper"):
     """Everything one rock contributes: `snakemake --cores 2 rock_rock1` re-runs it."""
     calibration = (
         [rules.calibrate.output.report.format(rock=rock)]
         if config["calibration"]["enabled"]
         else []
     )
+    per_rock = [
+        rules.stress_strain_figure.output.figure,
+        rules.sample_figure.output.figure,
+        rules.rock_table.output.table,
+        rules.rock_table.output.csv,
+    ]
+    runs = [r.run_id for r in RUNS[design].values() if r.rock == rock]
     return (
         calibration
-        + run_tables([r.run_id for r in RUNS.values() if r.rock == rock])
-        + [
-            rules.stress_strain_figure.output.figure.format(rock=rock),
-            rules.sample_figure.output.figure.format(rock=rock),
-            rules.rock_table.output.table.format(rock=rock),
-        ]
+        + run_tables(design, runs)
+        + [path.format(design=design, rock=rock) for path in per_rock]
     )
 
 
-def final_outputs():
-    return (
-        [o for rock in ROCKS for o in rock_outputs(rock)]
-        + expand(rules.rock_table.output.csv, rock=ROCKS)
-        + list(rules.metrics.output)
-        + [rules.verify.output.table, rules.verify.output.csv]
-        + list(rules.paper_vs_failcast.output)
-        + list(rules.learning_figures.output)
-    )
+def final_outputs(design):
+    """Everything the study makes under one design (`rule all`: the paper's)."""
+    learned = [
+        rules.metrics.output,
+        [rules.verify.output.table, rules.verify.output.csv],
+        rules.paper_vs_failcast.output,
+        rules.learning_figures.output,
+    ]
+    return [o for rock in ROCKS for o in rock_outputs(rock, design)] + [
+        path.format(design=design) for outputs in learned for path in outputs
+    ]
 
 
 # ---- run time against error (`snakemake --cores 2 tradeoff`)
@@ -149,6 +188,14 @@ def sweep_inputs(wildcards):
 
 def sweep_rock(wildcards):
     return simulated_rock(BENCHMARK["rock"])
+
+
+def design_comparison_inputs(wildcards):
+    return {
+        "metrics": expand(rules.metrics.output.csv, design=DESIGNS),
+        "verification": expand(rules.verify.output.csv, design=DESIGNS),
+        "summaries": [s for design in DESIGNS for s in run_summaries(design, list(RUNS[design]))],
+    }
 
 
 def sweep_summaries(wildcards):

@@ -5,8 +5,8 @@ rule dataset:
     input:
         tables=split_tables,
     output:
-        table="results/dataset/{split}.parquet",
+        table="results/{design}/dataset/{split}.parquet",
     log:
-        "logs/dataset/{split}.log",
+        "logs/dataset/{design}/{split}.log",
     script:
         "../scripts/dataset.py"

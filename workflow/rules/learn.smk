@@ -6,11 +6,11 @@ rule train:
     input:
         dataset=dataset_of("training"),
     output:
-        model="results/models/{target}_{protocol}.joblib",
+        model="results/{design}/models/{target}_{protocol}.joblib",
     log:
-        "logs/train/{target}_{protocol}.log",
+        "logs/train/{design}/{target}_{protocol}.log",
     benchmark:
-        "benchmarks/train/{target}_{protocol}.tsv"
+        "benchmarks/train/{design}/{target}_{protocol}.tsv"
     threads: 2
     params:
         learning=config["learning"],
@@ -23,11 +23,11 @@ rule shap:
         model=explained_model,
         dataset=dataset_of("training"),
     output:
-        values="results/shap/{target}.joblib",
+        values="results/{design}/shap/{target}.joblib",
     log:
-        "logs/shap/{target}.log",
+        "logs/shap/{design}/{target}.log",
     benchmark:
-        "benchmarks/shap/{target}.tsv"
+        "benchmarks/shap/{design}/{target}.tsv"
     script:
         "../scripts/shap.py"
 
@@ -37,11 +37,11 @@ rule verify:
         models=all_models,
         dataset=dataset_of("verification"),
     output:
-        predictions="results/verification/predictions.parquet",
-        table="results/tables/verification.md",
-        csv="results/tables/verification.csv",
+        predictions="results/{design}/verification/predictions.parquet",
+        table="results/{design}/tables/verification.md",
+        csv="results/{design}/tables/verification.csv",
     log:
-        "logs/verify/verify.log",
+        "logs/verify/{design}.log",
     script:
         "../scripts/verify.py"
 
@@ -50,9 +50,9 @@ rule metrics:
     input:
         models=all_models,
     output:
-        table="results/tables/metrics.md",
-        csv="results/tables/metrics.csv",
+        table="results/{design}/tables/metrics.md",
+        csv="results/{design}/tables/metrics.csv",
     log:
-        "logs/metrics/metrics.log",
+        "logs/metrics/{design}.log",
     script:
         "../scripts/metrics.py"

@@ -6,13 +6,13 @@ rule stress_strain_figure:
         tables=rock_training_tables,
     output:
         figure=report(
-            "results/figures/stress_strain_{rock}.png",
+            "results/{design}/figures/stress_strain_{rock}.png",
             caption="../report/stress_strain.rst",
-            category="Numerical sandstones",
+            category="Numerical sandstones ({design} design)",
             subcategory="{rock}",
         ),
     log:
-        "logs/figures/stress_strain_{rock}.log",
+        "logs/figures/{design}/stress_strain_{rock}.log",
     script:
         "../scripts/stress_strain_figure.py"
 
@@ -22,13 +22,13 @@ rule sample_figure:
         summary=first_training_summary,
     output:
         figure=report(
-            "results/figures/sample_{rock}.png",
+            "results/{design}/figures/sample_{rock}.png",
             caption="../report/sample.rst",
-            category="Numerical sandstones",
+            category="Numerical sandstones ({design} design)",
             subcategory="{rock}",
         ),
     log:
-        "logs/figures/sample_{rock}.log",
+        "logs/figures/{design}/sample_{rock}.log",
     script:
         "../scripts/sample_figure.py"
 
@@ -37,10 +37,10 @@ rule rock_table:
     input:
         summaries=rock_training_summaries,
     output:
-        table="results/tables/table_{rock}.md",
-        csv="results/tables/table_{rock}.csv",
+        table="results/{design}/tables/table_{rock}.md",
+        csv="results/{design}/tables/table_{rock}.csv",
     log:
-        "logs/tables/table_{rock}.log",
+        "logs/tables/{design}/table_{rock}.log",
     params:
         rock=rock_config,
     script:
@@ -54,23 +54,27 @@ rule learning_figures:
         predictions=rules.verify.output.predictions,
     output:
         predicted=report(
-            "results/figures/predicted_vs_actual.png",
+            "results/{design}/figures/predicted_vs_actual.png",
             caption="../report/predicted_vs_actual.rst",
-            category="Learning",
+            category="Learning ({design} design)",
         ),
-        shap=report("results/figures/shap.png", caption="../report/shap.rst", category="Learning"),
+        shap=report(
+            "results/{design}/figures/shap.png",
+            caption="../report/shap.rst",
+            category="Learning ({design} design)",
+        ),
         verification_as=report(
-            "results/figures/verification_axial_stress.png",
+            "results/{design}/figures/verification_axial_stress.png",
             caption="../report/verification.rst",
-            category="Verification",
+            category="Verification ({design} design)",
         ),
         verification_ttf=report(
-            "results/figures/verification_time_to_failure_ms.png",
+            "results/{design}/figures/verification_time_to_failure_ms.png",
             caption="../report/verification.rst",
-            category="Verification",
+            category="Verification ({design} design)",
         ),
     log:
-        "logs/figures/learning.log",
+        "logs/figures/{design}/learning.log",
     script:
         "../scripts/learning_figures.py"
 
@@ -82,12 +86,28 @@ rule paper_vs_failcast:
         summaries=training_summaries,
     output:
         table=report(
-            "results/tables/paper_vs_failcast.md",
+            "results/{design}/tables/paper_vs_failcast.md",
             caption="../report/paper_vs_failcast.rst",
-            category="Tables",
+            category="Tables ({design} design)",
         ),
-        csv="results/tables/paper_vs_failcast.csv",
+        csv="results/{design}/tables/paper_vs_failcast.csv",
     log:
-        "logs/tables/paper_vs_failcast.log",
+        "logs/tables/{design}/paper_vs_failcast.log",
     script:
         "../scripts/paper_vs_failcast.py"
+
+
+rule design_comparison:
+    input:
+        unpack(design_comparison_inputs),
+    output:
+        table=report(
+            "results/tables/designs.md",
+            caption="../report/designs.rst",
+            category="Study designs",
+        ),
+        csv="results/tables/designs.csv",
+    log:
+        "logs/tables/designs.log",
+    script:
+        "../scripts/design_comparison.py"

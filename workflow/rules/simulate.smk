@@ -1,16 +1,31 @@
-# One LIGGGHTS compression per run of the plan (40 training, 8 verification).
+# The packed, bonded samples, and one LIGGGHTS compression per run of the plan
+# (per design 40 training, 8 verification).
+
+
+rule pack:
+    output:
+        data="results/samples/{rock}/seed{seed}.data",
+    log:
+        "logs/pack/{rock}_seed{seed}.log",
+    benchmark:
+        "benchmarks/pack/{rock}_seed{seed}.tsv"
+    params:
+        geometry=rock_geometry,
+        sample=config["sample"],
+    script:
+        "../scripts/pack.py"
 
 
 rule simulate:
     input:
         unpack(simulation_inputs),
     output:
-        table="results/runs/{run}/checkpoints.parquet",
-        summary="results/runs/{run}/macro.json",
+        table="results/{design}/runs/{run}/checkpoints.parquet",
+        summary="results/{design}/runs/{run}/macro.json",
     log:
-        "logs/simulate/{run}.log",
+        "logs/simulate/{design}/{run}.log",
     benchmark:
-        "benchmarks/simulate/{run}.tsv"
+        "benchmarks/simulate/{design}/{run}.tsv"
     resources:
         tasks=1,
         mpi="mpirun",

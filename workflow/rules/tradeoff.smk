@@ -25,8 +25,8 @@ rule tradeoff_run:
 rule tradeoff:
     input:
         runs=sweep_summaries,
-        training=dataset_of("training"),
-        verification=dataset_of("verification"),
+        training=dataset_of("training", design="paper"),
+        verification=dataset_of("verification", design="paper"),
     output:
         table="results/benchmark/tradeoff.md",
         csv="results/benchmark/tradeoff.csv",

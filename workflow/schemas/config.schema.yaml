@@ -12,6 +12,17 @@ definitions:
     items: {type: number}
     minItems: 2
     maxItems: 2
+  spread:
+    description: "relative half-width of the uniform draw of each varied micro-parameter, or from_paper: each rock's E_b and c_b ranges as its paper section reports them"
+    oneOf:
+      - {const: from_paper}
+      - type: object
+        additionalProperties: false
+        properties:
+          E_b: {type: number, minimum: 0, maximum: 0.5}
+          nu_b: {type: number, minimum: 0, maximum: 0.5}
+          c_b: {type: number, minimum: 0, maximum: 0.5}
+          tan_phi_b: {type: number, minimum: 0, maximum: 0.5}
   geometry:
     type: object
     additionalProperties: false
@@ -89,16 +100,24 @@ properties:
     default: {}
     properties:
       training_runs: {type: integer, minimum: 2, default: 10, description: "training runs per rock"}
-      spread:
-        description: "relative half-width of the uniform draw of each varied micro-parameter"
+      designs:
+        description: "how the runs of a rock differ, per study design (see failcast.study): paper, the paper's (one shared packing per rock, the default target), and generalise (a new packing per run, `snakemake generalise`)"
         type: object
-        default: {E_b: 0.01, c_b: 0.02}
         additionalProperties: false
+        default: {}
         properties:
-          E_b: {type: number, minimum: 0, maximum: 0.5}
-          nu_b: {type: number, minimum: 0, maximum: 0.5}
-          c_b: {type: number, minimum: 0, maximum: 0.5}
-          tan_phi_b: {type: number, minimum: 0, maximum: 0.5}
+          paper:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              spread: {$ref: "#/definitions/spread", default: from_paper}
+          generalise:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              spread: {$ref: "#/definitions/spread", default: {E_b: 0.01, c_b: 0.02}}
       seed: {type: integer, minimum: 0, default: 2024, description: "seed of the parameter draws"}
   calibration:
     description: "automatic calibration of each rock's E_b, c_b and nu_b to the middle of its laboratory E, UCS and Poisson's ratio"

@@ -17,6 +17,7 @@ report = calibrate_rock(
     snakemake.params.calibration,
     snakemake.params.sample,
     snakemake.params.loading,
+    sample_file=snakemake.input.sample,
     binary=binary_from_record(snakemake.input.engine),
 )
 write_text(snakemake.output.report, json.dumps(report, indent=2) + "\n")

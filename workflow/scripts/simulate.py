@@ -25,6 +25,7 @@ run_compression(
     sample,
     micro,
     loading,
+    sample_file=snakemake.input.sample,
     ranks=snakemake.resources.tasks,
     launcher=snakemake.resources.mpi,
     binary=binary_from_record(snakemake.input.engine),
