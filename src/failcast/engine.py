@@ -24,6 +24,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from failcast.launch import launch
+
 REPO_ROOT = Path(__file__).resolve().parents[2]
 ENGINE_DIR = REPO_ROOT / "engine"
 PACKAGE_DIR = ENGINE_DIR / "BONDGRAN"
@@ -311,8 +313,9 @@ def build(jobs: int | None = None, force: bool = False) -> Path:
 
 def version(binary: Path) -> str:
     """The binary's version line (it names the project commit it was built from)."""
-    result = subprocess.run(["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"],
-                            input="", capture_output=True, text=True, errors="replace")
+    command, env = launch(["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"])
+    result = subprocess.run(command, env=env, input="", capture_output=True, text=True,
+                            errors="replace")
     for line in result.stdout.splitlines():
         if line.startswith("LIGGGHTS ("):
             return line.strip()
@@ -332,9 +335,10 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
 
     More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
-    ``srun`` on a cluster).  ``variables`` become ``-var NAME VALUE``.  A
-    failing run raises EngineError naming the log and the engine's first
-    ERROR line.
+    ``srun`` on a cluster; `failcast.launch.launch` says what is added), one
+    rank alone, even inside a Slurm job step.  ``variables`` become
+    ``-var NAME VALUE``.  A failing run raises EngineError naming the log and
+    the engine's first ERROR line.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
     if not binary.exists():
@@ -346,14 +350,10 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     command = ["stdbuf", "-o0", str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
     for name, value in (variables or {}).items():
         command += ["-var", name, str(value)]
-    if ranks > 1:
-        start = launcher.split()
-        if Path(start[0]).name == "mpirun":  # Open MPI: runs as root here, may share cores
-            start += ["--allow-run-as-root", "--oversubscribe"]
-        command = start + ["-n", str(ranks)] + command
+    command, env = launch(command, ranks=ranks, launcher=launcher)
     try:
-        result = subprocess.run(command, cwd=deck.parent, capture_output=True, text=True,
-                                errors="replace", timeout=timeout)
+        result = subprocess.run(command, cwd=deck.parent, env=env, capture_output=True,
+                                text=True, errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired as error:
         raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
     log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""

@@ -1,0 +1,84 @@
+"""How a LIGGGHTS process is started: alone, or under an MPI launcher.
+
+The engine is linked with Debian's Open MPI, whose only way to learn its rank
+from a launcher is PMIx.  Two things follow on a Slurm cluster:
+
+- ``srun`` starts MPI ranks only with ``--mpi=pmix`` (unless the site's
+  ``MpiDefault`` happens to be pmix); Open MPI cannot talk to Slurm's
+  ``none`` or ``pmi2`` plugins.
+- A single rank started from inside a job step (Snakemake's Slurm plugin runs
+  every non-MPI job under ``srun -n1``) inherits that step's identity.  Open
+  MPI reads ``SLURM_STEP_ID`` as "srun launched me" and, with ``MpiDefault``
+  none, aborts in ``MPI_Init`` for want of PMI support; with pmix it joins
+  the step as its rank 0 through the inherited ``PMIX_*`` variables, which
+  works once: a second process claiming the same rank is refused.  Started
+  without those variables, the process is an ordinary Open MPI singleton, as
+  in a batch script or on a workstation.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+from collections.abc import Mapping
+from pathlib import Path
+
+# Variables that hand a launcher's process identity down to its children:
+# Slurm's job step (SLURM_STEP_ID, SLURM_STEPID, SLURM_STEP_NODELIST, ...) and
+# the step's PMIx and PMI-2 ranks.  The job allocation (SLURM_JOB_ID,
+# SLURM_NODELIST, ...) and OMPI_MCA_* site settings are kept.
+STEP_IDENTITY_PREFIXES = ("SLURM_STEP", "PMIX_", "PMI_")
+# what srun needs to give Open MPI its ranks, whatever MpiDefault says
+SRUN_MPI_OPTION = "--mpi=pmix"
+
+
+class LaunchError(ValueError):
+    """A launch request that cannot work (bad rank count or launcher)."""
+
+
+def singleton_environment(environ: Mapping[str, str]) -> dict[str, str]:
+    """``environ`` without the job step's identity, for a process run alone."""
+    return {name: value for name, value in environ.items()
+            if not name.startswith(STEP_IDENTITY_PREFIXES)}
+
+
+def launch(command: list[str], *, ranks: int = 1, launcher: str = "mpirun",
+           environ: Mapping[str, str] | None = None) -> tuple[list[str], dict[str, str]]:
+    """The argument list and environment that start ``command`` on ``ranks`` MPI ranks.
+
+    Parameters
+    ----------
+    command : list of str
+        The engine's own command line (binary and arguments).
+    ranks : int
+        MPI ranks (processes).  One rank runs ``command`` alone, as an Open
+        MPI singleton, whatever ``launcher`` says.
+    launcher : str
+        The MPI launcher for more than one rank, with any options of its own:
+        ``mpirun`` (Open MPI's; ``--allow-run-as-root --oversubscribe`` are
+        added) or ``srun`` (``--mpi=pmix`` is added unless an ``--mpi``
+        option is given).  ``-n ranks`` is appended.
+    environ : mapping, optional
+        The environment to start from (default: this process's).
+
+    Returns
+    -------
+    argv : list of str
+    env : dict
+        For one rank, ``environ`` without the job step's identity
+        (`singleton_environment`); for more, ``environ`` unchanged.
+    """
+    environ = dict(os.environ if environ is None else environ)
+    if isinstance(ranks, bool) or not isinstance(ranks, int) or ranks < 1:
+        raise LaunchError(f"MPI ranks must be a positive integer, got {ranks!r}")
+    if ranks == 1:
+        return list(command), singleton_environment(environ)
+    start = shlex.split(launcher or "")
+    if not start:
+        raise LaunchError(f"{ranks} MPI ranks need a launcher (mpirun or srun), got {launcher!r}")
+    program = Path(start[0]).name
+    if program == "mpirun":  # runs as root here, may share cores
+        start += ["--allow-run-as-root", "--oversubscribe"]
+    elif program == "srun" and not any(arg.startswith("--mpi") for arg in start[1:]):
+        start.append(SRUN_MPI_OPTION)
+    return start + ["-n", str(ranks)] + list(command), environ

@@ -1,0 +1,59 @@
+"""How LIGGGHTS is started: the launcher's command line and a lone rank's environment.
+
+That a lone rank really starts inside a Slurm job step, and ranks under srun,
+is shown on a real cluster by tests/test_slurm.py; here the rules themselves.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from failcast.launch import LaunchError, launch
+
+ENGINE = ["stdbuf", "-o0", "/opt/liggghts", "-in", "deck.in"]
+
+# what a task of `srun -n1` sees with MpiDefault=pmix (abridged from a real step)
+STEP_ENVIRONMENT = {
+    "PATH": "/usr/bin", "OMPI_MCA_btl": "self,vader",
+    "SLURM_JOB_ID": "41", "SLURM_NODELIST": "vm", "SLURM_NTASKS": "1",
+    "SLURM_STEP_ID": "0", "SLURM_STEPID": "0", "SLURM_STEP_NODELIST": "vm",
+    "SLURM_STEP_NUM_TASKS": "1", "SLURM_MPI_TYPE": "pmix",
+    "PMIX_NAMESPACE": "slurm.pmix.41.0", "PMIX_RANK": "0",
+    "PMIX_SERVER_URI4": "pmix-server.2206;tcp4://127.0.0.1:42935",
+    "PMI_FD": "5", "PMI_RANK": "0", "PMI_SIZE": "1",
+}
+
+
+def test_one_rank_runs_alone_without_the_job_steps_identity():
+    argv, env = launch(ENGINE, ranks=1, launcher="srun --mpi=pmix", environ=STEP_ENVIRONMENT)
+    assert argv == ENGINE
+    assert not [name for name in env if name.startswith(("SLURM_STEP", "PMIX_", "PMI_"))]
+    # the allocation, the path and the site's Open MPI settings stay
+    for kept in ("PATH", "OMPI_MCA_btl", "SLURM_JOB_ID", "SLURM_NODELIST", "SLURM_NTASKS"):
+        assert env[kept] == STEP_ENVIRONMENT[kept]
+
+
+def test_srun_gets_pmix_unless_it_names_its_own_mpi_plugin():
+    argv, env = launch(ENGINE, ranks=2, launcher="srun", environ=STEP_ENVIRONMENT)
+    assert argv == ["srun", "--mpi=pmix", "-n", "2", *ENGINE]
+    assert env == STEP_ENVIRONMENT  # ranks learn who they are from srun
+    for given in ("--mpi=pmix_v4", "--mpi pmix_v4"):
+        argv, _ = launch(ENGINE, ranks=4, launcher=f"/usr/bin/srun {given}", environ={})
+        assert argv == ["/usr/bin/srun", *given.split(), "-n", "4", *ENGINE]
+
+
+def test_mpirun_may_run_as_root_and_share_cores():
+    argv, _ = launch(ENGINE, ranks=3, launcher="mpirun", environ={})
+    assert argv == ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", "3", *ENGINE]
+
+
+@pytest.mark.parametrize("ranks", [0, -2, 1.5, True, "2"])
+def test_a_rank_count_that_is_no_positive_integer_is_refused(ranks):
+    with pytest.raises(LaunchError, match="positive integer"):
+        launch(ENGINE, ranks=ranks, environ={})
+
+
+@pytest.mark.parametrize("launcher", ["", "  ", None])
+def test_several_ranks_without_a_launcher_are_refused(launcher):
+    with pytest.raises(LaunchError, match="need a launcher"):
+        launch(ENGINE, ranks=2, launcher=launcher, environ={})
