@@ -22,6 +22,7 @@ import pytest
 import yaml
 
 from failcast.learning import FEATURES
+from smoke_outputs import assert_every_output_written
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.engine
@@ -33,19 +34,6 @@ def snakemake(workdir: Path, *extra: str, **kwargs) -> subprocess.CompletedProce
     return subprocess.run(command, cwd=REPO, capture_output=True, text=True, **kwargs)
 
 
-def expected_outputs(workdir: Path) -> list[Path]:
-    names = ["metrics", "verification", "paper_vs_failcast"]
-    rocks = ["rock1", "rock2", "rock3", "rock4"]
-    files = [f"results/tables/{n}.{e}" for n in names for e in ("md", "csv")]
-    files += [f"results/tables/table_{r}.{e}" for r in rocks for e in ("md", "csv")]
-    files += [f"results/figures/{kind}_{r}.png" for kind in ("stress_strain", "sample")
-              for r in rocks]
-    files += [f"results/figures/{f}.png" for f in ("predicted_vs_actual", "shap",
-                                                   "verification_axial_stress",
-                                                   "verification_time_to_failure_ms")]
-    return [workdir / f for f in files]
-
-
 @pytest.fixture(scope="module")
 def smoke(tmp_path_factory, liggghts):
     workdir = tmp_path_factory.mktemp("smoke")
@@ -55,10 +43,7 @@ def smoke(tmp_path_factory, liggghts):
 
 
 def test_every_table_and_figure_is_written(smoke):
-    for path in expected_outputs(smoke):
-        assert path.exists() and path.stat().st_size > 0, path
-        if path.suffix == ".png":
-            assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert_every_output_written(smoke)
 
 
 def test_datasets_have_the_schema(smoke):
