@@ -167,7 +167,7 @@ def rock_outputs(rock, design="paper"):
 
 
 def final_outputs(design):
-    """Everything the study makes under one design (`rule all`: the paper's)."""
+    """Everything the study makes under one design (the paper's is the default target)."""
     learned = [
         rules.metrics.output,
         [rules.verify.output.table, rules.verify.output.csv],

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from failcast import REPO_ROOT
 from failcast.atomic import write_text
+from failcast.engine.launch import launch
 
 ENGINE_DIR = REPO_ROOT / "engine"
 PACKAGE_DIR = ENGINE_DIR / "BONDGRAN"
@@ -313,8 +314,9 @@ def build(jobs: int | None = None, force: bool = False) -> Path:
 
 def version(binary: Path) -> str:
     """The binary's version line (it names the project commit it was built from)."""
-    result = subprocess.run(["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"],
-                            input="", capture_output=True, text=True, errors="replace")
+    command, env = launch(["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"])
+    result = subprocess.run(command, env=env, input="", capture_output=True, text=True,
+                            errors="replace")
     for line in result.stdout.splitlines():
         if line.startswith("LIGGGHTS ("):
             return line.strip()

@@ -7,6 +7,7 @@ import subprocess
 from pathlib import Path
 
 from failcast.engine.builder import EngineError, binary_path
+from failcast.engine.launch import launch
 
 
 def _first_error_line(text: str) -> str | None:
@@ -22,9 +23,10 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
 
     More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
-    ``srun`` on a cluster).  ``variables`` become ``-var NAME VALUE``.  A
-    failing run raises EngineError naming the log and the engine's first
-    ERROR line.
+    ``srun`` on a cluster; ``failcast.engine.launch.launch`` says what is added),
+    one rank alone, even inside a Slurm job step.  ``variables`` become
+    ``-var NAME VALUE``.  A failing run raises EngineError naming the log and
+    the engine's first ERROR line.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
     if not binary.exists():
@@ -36,14 +38,10 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     command = ["stdbuf", "-o0", str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
     for name, value in (variables or {}).items():
         command += ["-var", name, str(value)]
-    if ranks > 1:
-        start = launcher.split()
-        if Path(start[0]).name == "mpirun":  # Open MPI: runs as root here, may share cores
-            start += ["--allow-run-as-root", "--oversubscribe"]
-        command = start + ["-n", str(ranks)] + command
+    command, env = launch(command, ranks=ranks, launcher=launcher)
     try:
-        result = subprocess.run(command, cwd=deck.parent, capture_output=True, text=True,
-                                errors="replace", timeout=timeout)
+        result = subprocess.run(command, cwd=deck.parent, env=env, capture_output=True,
+                                text=True, errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired as error:
         raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
     log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
