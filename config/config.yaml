@@ -7,7 +7,7 @@ rocks:
     name: "Sandstone 1, Brenna (Godula sandstone)"
     geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 2.0e-3, density: 2429.0}
     micro: {E_b: 5.8e+9, nu_b: 0.25, c_b: 15.0e+6, tan_phi_b: 1.0}
-    significant_change: {c_b: 1.3}     # test12: UCS clearly higher
+    significant_change: {c_b: 1.3}     # rock1_test2 (the paper's test12): UCS clearly higher
     laboratory:
       youngs_modulus: [20.2e+9, 21.8e+9]
       ucs: [99.0e+6, 107.0e+6]
@@ -15,6 +15,7 @@ rocks:
       critical_strain: [0.0052, 0.0052]
       density: [2391.0, 2444.0]
     paper:
+      number: 1
       particles: 1643
       time_step: 1.17068e-8
       computational_time: 225.0
@@ -28,7 +29,7 @@ rocks:
     name: "Sandstone 2, Mucharz (Krosno sandstone)"
     geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 0.5e-3, density: 2655.0}
     micro: {E_b: 64.57e+9, nu_b: 0.25, c_b: 300.0e+6, tan_phi_b: 1.0}
-    significant_change: {E_b: 0.75}    # test22: E clearly lower
+    significant_change: {E_b: 0.75}    # rock2_test2 (the paper's test22): E clearly lower
     laboratory:
       youngs_modulus: [26.6e+9, 31.8e+9]
       ucs: [138.0e+6, 153.0e+6]
@@ -36,6 +37,7 @@ rocks:
       critical_strain: [0.0049, 0.0049]
       density: [2627.0, 2668.0]
     paper:
+      number: 2
       particles: 5037
       time_step: 7.33645e-9
       computational_time: 619.0
@@ -49,7 +51,7 @@ rocks:
     name: "Sandstone 3, Radkow (joint sandstone)"
     geometry: {radius: 5.0e-3, height: 20.0e-3, r_min: 0.25e-3, r_max: 1.0e-3, density: 2142.0}
     micro: {E_b: 12.571e+9, nu_b: 0.25, c_b: 19.95e+6, tan_phi_b: 1.0}
-    significant_change: {c_b: 0.75}    # test32: UCS clearly lower
+    significant_change: {c_b: 0.75}    # rock3_test2 (the paper's test32): UCS clearly lower
     laboratory:
       youngs_modulus: [22.5e+9, 24.9e+9]
       ucs: [55.0e+6, 60.0e+6]
@@ -57,6 +59,7 @@ rocks:
       critical_strain: [0.0029, 0.0029]
       density: [2119.0, 2172.0]
     paper:
+      number: 3
       particles: 2636
       time_step: 1.05604e-8
       computational_time: 180.0
@@ -70,7 +73,7 @@ rocks:
     name: "Sandstone 4, Tumlin (Bunter sandstone)"
     geometry: {radius: 3.0e-3, height: 12.0e-3, r_min: 0.125e-3, r_max: 0.5e-3, density: 2448.0}
     micro: {E_b: 15.2e+9, nu_b: 0.25, c_b: 58.0e+6, tan_phi_b: 1.0}
-    significant_change: {E_b: 1.3}     # test42: E clearly higher
+    significant_change: {E_b: 1.3}     # rock4_test2 (the paper's test42): E clearly higher
     laboratory:
       youngs_modulus: [26.2e+9, 29.4e+9]
       ucs: [115.0e+6, 128.0e+6]
@@ -78,6 +81,7 @@ rocks:
       critical_strain: [0.0051, 0.0051]
       density: [2355.0, 2480.0]
     paper:
+      number: 4
       particles: 4394
       time_step: 5.13344e-9
       computational_time: 698.0

@@ -4,16 +4,22 @@ Per rock, ``training_runs`` training runs draw each varied micro-parameter
 uniformly within +-``spread`` (relative) of the rock's micro-parameters and
 pack a new sample (seed = the rock's sample seed + run index); the paper's
 ten samples per rock differ the same two ways.  Two verification runs per
-rock: ``test<R>1`` is drawn like a training run but with an unseen packing
-and unseen parameters (slightly modified); ``test<R>2`` multiplies one
-micro-parameter by the rock's stated factor so that one macro-property
-clearly differs (significantly modified).  Everything follows from the
-config and its seeds, so the plan is the same on every machine.
+rock: ``<rock>_test1`` is drawn like a training run but with an unseen
+packing and unseen parameters (slightly modified); ``<rock>_test2``
+multiplies one micro-parameter by the rock's stated factor so that one
+macro-property clearly differs (significantly modified).  The paper calls
+them test<N>1 and test<N>2, N being the rock's ``paper.number``.
+
+Everything follows from the config and its seeds, so the plan is the same on
+every machine, and a run's id and draws follow from its rock's id, never
+from the rock's place in the config: adding, dropping or reordering a rock
+leaves every other rock's runs as they were.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import hashlib
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -38,6 +44,24 @@ class RunSpec:
         """What the run's summary records of its place in the study."""
         return {"run": self.run_id, "rock": self.rock, "split": self.split, "kind": self.kind}
 
+    def as_params(self) -> dict:
+        """The spec as plain values: rule params Snakemake compares (a dataclass it ignores)."""
+        return asdict(self)
+
+
+def rock_stream(rock_id: str) -> int:
+    """A stable number for a rock id (the first 8 bytes of its SHA-256): the
+    rock's draws depend on its id, not on its place in the config."""
+    return int.from_bytes(hashlib.sha256(rock_id.encode()).digest()[:8], "little")
+
+
+def paper_test_name(rocks: dict, run_id: str) -> str | None:
+    """The paper's name (``test11`` ... ``test42``) of verification run ``run_id``,
+    if its rock (in the config's ``rocks``) gives its ``paper.number``."""
+    rock_id, _, which = run_id.rpartition("_test")
+    number = rocks.get(rock_id, {}).get("paper", {}).get("number")
+    return None if number is None else f"test{number}{which}"
+
 
 def _drawn_factors(spread: dict, rng: np.random.Generator) -> dict:
     return {name: 1 + spread[name] * rng.uniform(-1, 1) for name in sorted(spread)}
@@ -55,7 +79,7 @@ def plan(config: dict) -> dict[str, RunSpec]:
     Returns
     -------
     dict of str to RunSpec
-        Run id (``<rock>_train<NN>``, ``<rock>_test<R>1``, ``<rock>_test<R>2``) to
+        Run id (``<rock>_train<NN>``, ``<rock>_test1``, ``<rock>_test2``) to
         its specification, rock by rock, training runs first.  Micro-parameters
         are factors (dimensionless) on the rock's calibrated values; packing
         seeds are integers.
@@ -63,14 +87,14 @@ def plan(config: dict) -> dict[str, RunSpec]:
     Examples
     --------
     >>> runs = plan(failcast.config.load())
-    >>> runs["rock1_test12"].factors
+    >>> runs["rock1_test2"].factors
     {'c_b': 1.3}
     """
     study = config["study"]
     runs: dict[str, RunSpec] = {}
-    for number, (rock_id, rock) in enumerate(config["rocks"].items(), start=1):
-        # one generator per rock: adding a rock leaves the others' draws alone
-        rng = np.random.default_rng([study["seed"], number])
+    for rock_id, rock in config["rocks"].items():
+        # one generator per rock, seeded by its id: other rocks never move its draws
+        rng = np.random.default_rng([study["seed"], rock_stream(rock_id)])
         base_seed = config["sample"]["seed"]
         for index in range(study["training_runs"]):
             run_id = f"{rock_id}_train{index + 1:02d}"
@@ -78,10 +102,11 @@ def plan(config: dict) -> dict[str, RunSpec]:
                                    _drawn_factors(study["spread"], rng),
                                    particle_dumps=index == 0)
         slightly = _drawn_factors(study["spread"], rng)
-        significantly = dict(rock["significant_change"])
+        significantly = {name: rock["significant_change"][name]
+                         for name in sorted(rock["significant_change"])}
         for suffix, kind, factors in (("1", "slightly modified", slightly),
                                       ("2", "significantly modified", significantly)):
-            run_id = f"{rock_id}_test{number}{suffix}"
+            run_id = f"{rock_id}_test{suffix}"
             runs[run_id] = RunSpec(run_id, rock_id, "verification", kind,
                                    base_seed + VERIFICATION_SEED_OFFSET + int(suffix), factors,
                                    particle_dumps=False)

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from failcast.atomic import write_text
+from failcast.study import paper_test_name
 
 # macro-property: (label, unit, scale from SI to the unit)
 MACRO = {
@@ -100,6 +101,8 @@ def paper_vs_failcast(metrics: pd.DataFrame, verification: pd.DataFrame, summari
                     _mean_std(found[f"cv_{metric}_mean"].iloc[0], found[f"cv_{metric}_std"].iloc[0])
                     if len(found) else "")
             rows.append(row)
+    # the paper's test names (test11 ... test42) through each rock's paper.number
+    paper_names = verification.run.map(lambda run: paper_test_name(config["rocks"], run))
     for target, reported in paper.VERIFICATION_R2.items():
         for test, value in reported.items():
             row = {"section": "3.5 verification R²", "item": f"{target} {test}",
@@ -107,7 +110,7 @@ def paper_vs_failcast(metrics: pd.DataFrame, verification: pd.DataFrame, summari
             for protocol in ("random", "grouped"):
                 found = verification[(verification.target == target)
                                      & (verification.protocol == protocol)
-                                     & verification.run.str.endswith(f"_{test}")]
+                                     & (paper_names == test)]
                 row[f"failcast ({protocol} split)"] = f"{found.r2.iloc[0]:.3g}" if len(found) else ""
             rows.append(row)
     for rock_id, rock in config["rocks"].items():

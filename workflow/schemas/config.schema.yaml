@@ -50,7 +50,7 @@ definitions:
       geometry: {$ref: "#/definitions/geometry"}
       micro: {$ref: "#/definitions/micro", description: "bond micro-parameters (the paper's, or calibrated)"}
       significant_change:
-        description: "verification run test<R>2: micro-parameters multiplied by these factors"
+        description: "verification run <rock>_test2: micro-parameters multiplied by these factors"
         type: object
         minProperties: 1
         additionalProperties: false
@@ -66,6 +66,7 @@ definitions:
         type: object
         additionalProperties: false
         properties:
+          number: {type: integer, minimum: 1, description: "the paper's number of this rock: its verification runs are the paper's test<number>1 and test<number>2"}
           particles: {type: integer}
           time_step: {type: number, description: "the paper's time step converted to seconds"}
           computational_time: {type: number, description: "the paper's wall time per run (s)"}
