@@ -11,9 +11,9 @@ rule calibrate:
     benchmark:
         "benchmarks/calibrate/{rock}.tsv"
     params:
-        rock=rock_config,  # a changed laboratory target re-calibrates this rock only
-        calibration=config["calibration"],
-        loading=config["loading"],
-        sample=config["sample"],
+        rock=calibrated_rock,
+        calibration=calibration_settings(),
+        loading=loading_settings(),
+        sample=sample_settings(),
     script:
         "../scripts/calibrate.py"

@@ -2,8 +2,12 @@
 # function and every list of outputs more than one rule takes.
 from failcast import config as configuration
 from failcast import engine, study, tradeoff
+from failcast.calibration import KNOBS
 from failcast.quantities import PROTOCOLS, TARGETS
 
+# Snakemake's own YAML reading keeps the last of a key given twice: refuse it
+for configfile in workflow.configfiles:
+    configuration.read(configfile)
 configuration.validate(config)
 RUNS = study.plan(config)
 ROCKS = list(config["rocks"])
@@ -45,10 +49,41 @@ def engine_and_calibration(rock):
     return inputs
 
 
+# ---- rule params: only what a rule uses, normalised (keys sorted, defaults
+# filled in by the validation), so that reordered keys, a default written out,
+# a display name or the paper's numbers rerun nothing
+
+
 def simulated_rock(rock):
     """What a simulation takes from a rock's config: a change reruns only its runs."""
     settings = config["rocks"][rock]
-    return {"geometry": settings["geometry"], "micro": settings["micro"]}
+    return configuration.normalised({"geometry": settings["geometry"], "micro": settings["micro"]})
+
+
+def loading_settings():
+    return configuration.normalised(config["loading"])
+
+
+def sample_settings():
+    # a geometry override is already part of every rock's geometry
+    return configuration.normalised(
+        {k: v for k, v in config["sample"].items() if k != "geometry_override"}
+    )
+
+
+def calibration_settings():
+    # max_runs only bounds the search (a calibration that finished within it
+    # stands); enabled decides whether the rule runs at all
+    return configuration.normalised(
+        {k: v for k, v in config["calibration"].items() if k not in ("enabled", "max_runs")}
+    )
+
+
+def calibrated_rock(wildcards):
+    """What a calibration takes from a rock's config: a changed target reruns this rock only."""
+    settings = config["rocks"][wildcards.rock]
+    laboratory = {name: settings["laboratory"][name] for name in KNOBS}
+    return {**simulated_rock(wildcards.rock), "laboratory": configuration.normalised(laboratory)}
 
 
 def simulation_inputs(wildcards):
@@ -56,7 +91,7 @@ def simulation_inputs(wildcards):
 
 
 def run_spec(wildcards):
-    return RUNS[wildcards.run]
+    return configuration.normalised(RUNS[wildcards.run].as_params())
 
 
 def run_rock(wildcards):
@@ -64,11 +99,19 @@ def run_rock(wildcards):
 
 
 def rock_config(wildcards):
-    return config["rocks"][wildcards.rock]
+    return configuration.normalised(config["rocks"][wildcards.rock])
+
+
+def learning_settings():
+    return configuration.normalised(config["learning"])
 
 
 def split_tables(wildcards):
     return run_tables(runs_of(wildcards.split))
+
+
+def split_summaries(wildcards):
+    return run_summaries(runs_of(wildcards.split))
 
 
 def dataset_of(split):
@@ -151,6 +194,19 @@ def sweep_rock(wildcards):
     return simulated_rock(BENCHMARK["rock"])
 
 
+def sweep_run_settings(wildcards):
+    """What one sweep run takes from the benchmark section."""
+    return configuration.normalised({k: BENCHMARK[k] for k in ("rock", "reference")})
+
+
+def benchmark_settings():
+    return configuration.normalised(BENCHMARK)
+
+
 def sweep_summaries(wildcards):
     # every point on each packing seed, against that seed's reference
     return expand(rules.tradeoff_run.output.summary, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])
+
+
+def sweep_tables(wildcards):
+    return expand(rules.tradeoff_run.output.table, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])

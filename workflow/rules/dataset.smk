@@ -4,6 +4,7 @@
 rule dataset:
     input:
         tables=split_tables,
+        summaries=split_summaries,  # the runs' labels
     output:
         table="results/dataset/{split}.parquet",
     log:

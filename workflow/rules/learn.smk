@@ -13,7 +13,7 @@ rule train:
         "benchmarks/train/{target}_{protocol}.tsv"
     threads: 2
     params:
-        learning=config["learning"],
+        learning=learning_settings(),
     script:
         "../scripts/train.py"
 

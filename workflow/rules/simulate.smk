@@ -17,7 +17,7 @@ rule simulate:
     params:
         spec=run_spec,
         rock=run_rock,
-        loading=config["loading"],
-        sample=config["sample"],
+        loading=loading_settings(),
+        sample=sample_settings(),
     script:
         "../scripts/simulate.py"

@@ -14,10 +14,10 @@ rule tradeoff_run:
     benchmark:
         "benchmarks/tradeoff/{point}_seed{seed}.tsv"
     params:
-        benchmark=BENCHMARK,
+        benchmark=sweep_run_settings,
         rock=sweep_rock,
-        loading=config["loading"],
-        sample=config["sample"],
+        loading=loading_settings(),
+        sample=sample_settings(),
     script:
         "../scripts/tradeoff_run.py"
 
@@ -25,6 +25,7 @@ rule tradeoff_run:
 rule tradeoff:
     input:
         runs=sweep_summaries,
+        tables=sweep_tables,
         training=dataset_of("training"),
         verification=dataset_of("verification"),
     output:
@@ -37,7 +38,7 @@ rule tradeoff:
     log:
         "logs/tradeoff/summary.log",
     params:
-        benchmark=BENCHMARK,
-        loading=config["loading"],
+        benchmark=benchmark_settings(),
+        loading=loading_settings(),
     script:
         "../scripts/tradeoff.py"

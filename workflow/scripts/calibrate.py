@@ -14,7 +14,8 @@ from failcast.engine import binary_from_record
 report = calibrate_rock(
     Path(snakemake.output.report).with_suffix(""),  # the iterations' runs go beside the report
     snakemake.params.rock,
-    snakemake.params.calibration,
+    # max_runs is left out of the params: raising it must not rerun a finished calibration
+    {**snakemake.params.calibration, "max_runs": snakemake.config["calibration"]["max_runs"]},
     snakemake.params.sample,
     snakemake.params.loading,
     binary=binary_from_record(snakemake.input.engine),

@@ -10,8 +10,9 @@ from failcast.calibration import rock_micro
 from failcast.engine import binary_from_record
 from failcast.parameters import run_parameters
 from failcast.simulation import run_compression
+from failcast.study import RunSpec
 
-spec, rock = snakemake.params.spec, snakemake.params.rock
+spec, rock = RunSpec(**snakemake.params.spec), snakemake.params.rock
 sample, micro, loading = run_parameters(
     rock["geometry"],
     snakemake.params.sample,
