@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pandas as pd
+
+from failcast.outputs import read_json, read_parquet
 
 # what a row takes from its run's macro.json
 RUN_LABELS = ("run", "rock", "split", "kind")
@@ -16,6 +17,6 @@ def assemble(tables: list[Path | str]) -> pd.DataFrame:
     row labelled with the run, rock, split and kind its ``macro.json`` names."""
     parts = []
     for table in tables:
-        summary = json.loads((Path(table).parent / "macro.json").read_text())
-        parts.append(pd.read_parquet(table).assign(**{key: summary[key] for key in RUN_LABELS}))
+        summary = read_json(Path(table).parent / "macro.json")
+        parts.append(read_parquet(table).assign(**{key: summary[key] for key in RUN_LABELS}))
     return pd.concat(parts, ignore_index=True)

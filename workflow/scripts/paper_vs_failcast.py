@@ -4,18 +4,16 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-import json
-from pathlib import Path
-
 import pandas as pd
 
 from failcast import tables
+from failcast.outputs import read_json
 
 tables.write_table(
     tables.paper_vs_failcast(
         pd.read_csv(snakemake.input.metrics),
         pd.read_csv(snakemake.input.verification),
-        [json.loads(Path(s).read_text()) for s in snakemake.input.summaries],
+        [read_json(s) for s in snakemake.input.summaries],
         snakemake.config,
     ),
     snakemake.output.table,

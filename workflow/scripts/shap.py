@@ -4,10 +4,9 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd
-
 from failcast import learning
+from failcast.outputs import read_parquet
 
 model = learning.load_model(snakemake.input.model)
-values, rows = learning.shap_values(model, pd.read_parquet(snakemake.input.dataset))
+values, rows = learning.shap_values(model, read_parquet(snakemake.input.dataset))
 learning.save_explanation(model, values, rows, snakemake.output.values)

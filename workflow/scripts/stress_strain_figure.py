@@ -6,12 +6,11 @@ sys.stderr = open(snakemake.log[0], "w")
 
 from pathlib import Path
 
-import pandas as pd
-
 from failcast import figures
+from failcast.outputs import read_parquet
 
 figures.stress_strain_figure(
-    {Path(table).parent.name: pd.read_parquet(table) for table in snakemake.input.tables},
+    {Path(table).parent.name: read_parquet(table) for table in snakemake.input.tables},
     snakemake.output.figure,
     f"Stress-strain curves, {snakemake.wildcards.rock}",
 )

@@ -7,18 +7,17 @@ sys.stderr = open(snakemake.log[0], "w")
 import json
 from pathlib import Path
 
-import pandas as pd
-
 from failcast import tables, tradeoff
 from failcast.atomic import write_text
+from failcast.outputs import read_json, read_parquet
 from failcast.parameters import loading_of
 
 # results/benchmark/runs/<point>/seed<N>/macro.json
 runs = {}
-for summary in map(Path, snakemake.input.runs):
+for summary, table in zip(map(Path, snakemake.input.runs), snakemake.input.tables):
     runs.setdefault(summary.parent.parent.name, {})[summary.parent.name] = (
-        json.loads(summary.read_text()),
-        pd.read_parquet(summary.parent / "checkpoints.parquet"),
+        read_json(summary),
+        read_parquet(table),
     )
 benchmark = snakemake.params.benchmark
 sweep = tradeoff.summarise(runs, benchmark, loading_of(snakemake.params.loading))
@@ -28,8 +27,8 @@ write_text(
     snakemake.output.recommended, json.dumps(sweep.recommendation, indent=2, default=float) + "\n"
 )
 curve = tradeoff.learning_curve(
-    pd.read_parquet(snakemake.input.training),
-    pd.read_parquet(snakemake.input.verification),
+    read_parquet(snakemake.input.training),
+    read_parquet(snakemake.input.verification),
     benchmark["runs_per_rock"],
     benchmark["checkpoint_strides"],
 )

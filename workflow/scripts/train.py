@@ -4,12 +4,11 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd
-
 from failcast import learning
+from failcast.outputs import read_parquet
 
 model = learning.train_and_score(
-    learning.add_targets(pd.read_parquet(snakemake.input.dataset)),
+    learning.add_targets(read_parquet(snakemake.input.dataset)),
     snakemake.wildcards.target,
     snakemake.wildcards.protocol,
     learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads),

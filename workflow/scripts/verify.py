@@ -4,13 +4,12 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd
-
 from failcast import learning, tables
 from failcast.atomic import write_parquet
+from failcast.outputs import read_parquet
 
 models = learning.load_models(snakemake.input.models)
-verification = pd.read_parquet(snakemake.input.dataset)
+verification = read_parquet(snakemake.input.dataset)
 write_parquet(learning.add_predictions(models, verification), snakemake.output.predictions)
 tables.write_table(
     learning.verify(models, verification),
