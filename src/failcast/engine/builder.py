@@ -163,9 +163,9 @@ def build_key() -> str:
     return digest.hexdigest()[:16]
 
 
-def binary_path() -> Path:
-    """Where the binary for the current sources lives (built or not)."""
-    return CACHE_DIR / build_key() / "liggghts"
+def binary_path(key: str | None = None) -> Path:
+    """Where the binary of build ``key`` (by default the current sources') lives, built or not."""
+    return CACHE_DIR / (key or build_key()) / "liggghts"
 
 
 def _run(cmd: list[str], log: Path | None = None, cwd: Path | None = None) -> None:
@@ -322,9 +322,14 @@ def version(binary: Path) -> str:
 
 
 def write_record(path: Path | str, jobs: int | None = None) -> None:
-    """Build (or find) the engine and record which binary it is, atomically."""
+    """Build (or find) the engine and record which build it is, atomically.
+
+    The record names the build key, not the binary's path: the path is
+    resolved from the key when the record is read (``runner.binary_from_record``),
+    so a moved or emptied cache is mended by ``failcast-engine build`` alone.
+    """
     binary = build(jobs=jobs)
-    record = {"binary": str(binary), "key": build_key(), "version": version(binary)}
+    record = {"key": build_key(), "version": version(binary)}
     write_text(Path(path), json.dumps(record, indent=2) + "\n")
 
 

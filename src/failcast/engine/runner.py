@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
-import json
+import os
+import signal
 import subprocess
 from pathlib import Path
 
-from failcast.engine.builder import EngineError, binary_path
+from failcast.engine.builder import EngineError, binary_path, build_key
+from failcast.outputs import read_json
+
+LAST_LINES = 5  # of the log, in an error that has no ERROR line to name
 
 
 def _first_error_line(text: str) -> str | None:
@@ -14,6 +18,41 @@ def _first_error_line(text: str) -> str | None:
         if line.startswith("ERROR"):
             return line.strip()
     return None
+
+
+def _signal_name(number: int) -> str:
+    try:
+        return signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
+
+
+def _failure_reason(returncode: int, log_text: str, result: subprocess.CompletedProcess) -> str:
+    """Why a run failed: its ERROR line, the signal that killed it, or its last lines."""
+    error_line = _first_error_line(log_text) or _first_error_line(result.stdout)
+    if error_line:
+        return error_line
+    if returncode < 0:
+        reason = f"killed by {_signal_name(-returncode)}"
+    elif 128 < returncode < 128 + 65:
+        # a launcher (mpirun, srun) reports a child killed by a signal as 128 + its number
+        reason = f"exit {returncode} (128 + {_signal_name(returncode - 128)}: killed?)"
+    else:
+        reason = f"exit {returncode}"
+    tail = (log_text.strip() or result.stdout.strip() or result.stderr.strip()).splitlines()
+    if tail:
+        reason += "; its last lines:\n  " + "\n  ".join(tail[-LAST_LINES:])
+    else:
+        reason += "; it printed nothing"
+    return reason
+
+
+def _check_runnable(binary: Path) -> None:
+    if not binary.exists():
+        raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
+    if not binary.is_file() or not os.access(binary, os.X_OK):
+        raise EngineError(f"LIGGGHTS binary {binary} is not an executable file: "
+                          "run `failcast-engine build --force`")
 
 
 def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
@@ -27,8 +66,7 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     ERROR line.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
-    if not binary.exists():
-        raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
+    _check_runnable(binary)
     deck = Path(deck).resolve()
     log = deck.parent / f"{deck.name}.log"
     # unbuffered screen: an error raised on one rank is printed just before
@@ -48,13 +86,36 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
         raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
     log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
     # errors raised on one rank only reach the screen, not the log
-    error_line = _first_error_line(log_text) or _first_error_line(result.stdout)
-    if result.returncode != 0 or error_line:
-        raise EngineError(f"LIGGGHTS failed on {deck} (exit {result.returncode}): "
-                          f"{error_line or result.stderr.strip()[-300:]}; log: {log}")
+    if result.returncode != 0 or _first_error_line(log_text) or _first_error_line(result.stdout):
+        raise EngineError(f"LIGGGHTS failed on {deck}: "
+                          f"{_failure_reason(result.returncode, log_text, result)}\nlog: {log}")
+    if not log.exists():
+        raise EngineError(f"{binary} ran {deck} without writing its log {log}: "
+                          "is it the project's LIGGGHTS? Run `failcast-engine build --force`")
     return log
 
 
 def binary_from_record(record: Path | str) -> Path:
-    """The binary named by an engine record (``results/engine/liggghts.json``)."""
-    return Path(json.loads(Path(record).read_text())["binary"])
+    """The binary of the build an engine record (``results/engine/liggghts.json``) names.
+
+    The record names a build key; the binary is looked up in the engine
+    cache (``FAILCAST_CACHE``) when the record is read, so a cache that moved
+    with its checkout is found where it is now, and an emptied one is
+    rebuilt by ``failcast-engine build``.
+
+    Raises
+    ------
+    EngineError
+        The binary of that build is missing; the message says the command
+        that makes it.
+    """
+    key = read_json(record)["key"]
+    binary = binary_path(key)
+    if binary.exists():
+        return binary
+    if key == build_key():
+        raise EngineError(f"the LIGGGHTS binary of build {key} (named by {record}) is missing "
+                          f"at {binary}: run `failcast-engine build`")
+    raise EngineError(f"{record} names LIGGGHTS build {key}, which is not in the cache "
+                      f"({binary}), and the engine sources now give build {build_key()}: "
+                      f"run `snakemake --cores 2 --forcerun {record}` to record the current build")
