@@ -13,6 +13,11 @@ Definitions (stated once, used everywhere):
 - failure time (the main crack): the time of the checkpoint, at or after the
   peak, that closes the interval with the most bonds broken; time to failure
   of a checkpoint is failure time minus its time (negative after failure).
+
+Why a run stopped (``STOP_REASONS``): ``failed``, its stress fell below
+``loading.stop_fraction`` x its peak; ``step_cap``, it reached
+``loading.max_steps`` first; ``error``, the engine or a check stopped it.
+Only a failed run defines a failure time: ``check_stop`` refuses the others.
 """
 
 from __future__ import annotations
@@ -27,6 +32,34 @@ LINEAR_WINDOW = (0.1, 0.5)
 
 class MacroError(ValueError):
     """The run's checkpoints do not define a property (too few, no peak ...)."""
+
+
+FAILED, STEP_CAP, ERROR = "failed", "step_cap", "error"
+STOP_REASONS = (FAILED, STEP_CAP, ERROR)
+
+
+class StoppedBeforeFailure(MacroError):
+    """The run ended at the step cap, before its stress fell below the stop level."""
+
+
+def check_stop(checkpoints: pd.DataFrame, reason: str, stop_fraction: float,
+               max_steps: int) -> None:
+    """Refuse a run that stopped for another reason than failure.
+
+    A run cut off at the step cap has no failure time of its own: the
+    largest breaking burst so far stands in for the main crack, and every
+    checkpoint's time to failure would be measured from it.
+    """
+    if reason == FAILED:
+        return
+    stress = checkpoints.stress.to_numpy()
+    reached = stress[-1] / stress.max() if stress.max() > 0 else float("nan")
+    raise StoppedBeforeFailure(
+        f"the run stopped at the step cap (loading.max_steps = {max_steps}, step "
+        f"{int(checkpoints.step.iloc[-1])}) with its stress still at {reached:.1%} of its peak, "
+        f"above the stop level (loading.stop_fraction = {stop_fraction} x peak): it had not "
+        "failed, so it defines no failure time; raise loading.max_steps (a slower platen "
+        "needs more steps)")
 
 
 @dataclass(frozen=True)

@@ -8,10 +8,13 @@ runs the engine and leaves in the run folder
   displacement, axial strain and stress, lateral strain, the seven features,
   broken bonds, time to failure);
 - ``macro.json``: E, UCS, Poisson's ratio, critical strain, failure time, and
-  what the run was (particles, bonds, time step, wall time, parameters).
+  what the run was (particles, bonds, time step, wall time, parameters, why
+  it stopped).
 
 Both are written atomically and last, so a folder holding them holds a
-finished run.
+finished run.  ``stop.json`` records why every run stopped, a refused one
+too: ``failed`` (the only reason a run is kept), ``step_cap`` or ``error``,
+with the message of its refusal.
 """
 
 from __future__ import annotations
@@ -28,10 +31,16 @@ import pandas as pd
 from failcast import engine, packing
 from failcast.atomic import write_parquet, write_text
 from failcast.deck import render, write_platen_stl
-from failcast.macro import macro_properties, with_time_to_failure
+from failcast.macro import (
+    ERROR,
+    MacroError,
+    check_stop,
+    macro_properties,
+    with_time_to_failure,
+)
 from failcast.parameters import Loading, MicroParameters, Sample
 from failcast.quantities import CHECKPOINT_COLUMNS
-from failcast.sanity import check_run
+from failcast.sanity import UnphysicalRun, check_run
 
 
 @dataclass(frozen=True)
@@ -101,6 +110,8 @@ def _final_state_commands(wanted: bool) -> str:
 
 
 def read_checkpoints(path: Path) -> pd.DataFrame:
+    if not path.exists():
+        raise engine.EngineError(f"the engine wrote no checkpoint file {path}; see the log beside it")
     table = pd.read_csv(path, sep=r"\s+")
     if list(table.columns) != CHECKPOINT_COLUMNS:
         raise engine.EngineError(f"{path}: unexpected columns {list(table.columns)}")
@@ -147,25 +158,35 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     EngineError
         LIGGGHTS failed (the message names its log).
     UnphysicalRun, MacroError
-        The run's output fails the sanity checks, or defines no peak.
+        The run's output fails the sanity checks, defines no peak, or the run
+        stopped at the step cap before failing (``StoppedBeforeFailure``).
     """
     binary = Path(binary) if binary else engine.binary_path()
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    for finished in ("checkpoints.parquet", "macro.json"):
+    for finished in ("checkpoints.parquet", "macro.json", "stop.json"):
         (folder / finished).unlink(missing_ok=True)
     stats = build_sample(sample, folder / "sample.data")
     deck = render_compression_deck(folder, sample, stats, micro, loading)
     (folder / "checkpoints.txt").unlink(missing_ok=True)
     started = time.perf_counter()
-    log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout, binary=binary)
-    wall_time = time.perf_counter() - started
-    checkpoints = read_checkpoints(folder / "checkpoints.txt")
-    check_run(checkpoints, stats["particles"], sample.cross_section)
-    macro = macro_properties(checkpoints)
+    stop_reason = ERROR
+    try:
+        log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout,
+                              binary=binary)
+        wall_time = time.perf_counter() - started
+        checkpoints = read_checkpoints(folder / "checkpoints.txt")
+        check_run(checkpoints, stats["particles"], sample.cross_section)
+        stop_reason = _logged_stop_reason(log)
+        check_stop(checkpoints, stop_reason, loading.stop_fraction, loading.max_steps)
+        macro = macro_properties(checkpoints)
+    except (engine.EngineError, UnphysicalRun, MacroError) as refused:
+        _record_stop(folder, stop_reason, str(refused))
+        raise
+    _record_stop(folder, stop_reason)
     checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
     summary = {
-        **(labels or {}), **macro.as_dict(), **stats,
+        **(labels or {}), **macro.as_dict(), **stats, "stop_reason": stop_reason,
         "time_step": _logged_time_step(log), "steps": int(checkpoints.step.iloc[-1]),
         "wall_time": wall_time, "ranks": ranks,
         "sample": asdict(sample), "micro": asdict(micro), "loading": asdict(loading),
@@ -174,6 +195,20 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     write_parquet(checkpoints, folder / "checkpoints.parquet")
     write_text(folder / "macro.json", json.dumps(summary, indent=2, default=list) + "\n")
     return RunResult(folder, checkpoints, summary)
+
+
+def _record_stop(folder: Path, reason: str, message: str | None = None) -> None:
+    """``stop.json``: why the run stopped, and why it was refused if it was."""
+    write_text(folder / "stop.json",
+               json.dumps({"stop_reason": reason, "refused": message}, indent=2) + "\n")
+
+
+def _logged_stop_reason(log: Path) -> str:
+    """The deck's ``stop_reason`` (``failed`` or ``step_cap``), from its last line."""
+    for line in reversed(log.read_bytes().decode(errors="replace").splitlines()):
+        if line.startswith("failcast: stopped at step"):
+            return line.split("(", 1)[1].split(")", 1)[0]
+    raise engine.EngineError(f"{log}: no stop line: the run ended before its loading loop did")
 
 
 def _logged_time_step(log: Path) -> float:
