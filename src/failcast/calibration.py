@@ -26,6 +26,12 @@ and UCS and records the miss.
 Iteration stops when every property lies within its tolerance of the
 middle of the laboratory range, or fails with a CalibrationError after
 ``max_runs`` runs, naming what missed.
+
+An interrupted calibration resumes: each iteration's run folder survives a
+failed job, and an iteration whose finished run was made with exactly the
+parameters (sample, micro-parameters, loading, engine binary) that the
+replayed history asks for is read back instead of run again, so the result
+is that of an uninterrupted calibration.
 """
 
 from __future__ import annotations
@@ -35,7 +41,10 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from failcast import engine
 from failcast.atomic import write_text
+from failcast.macro import FAILED
+from failcast.outputs import OutputError, read_json
 from failcast.parameters import Loading, MicroParameters, Sample, run_parameters
 from failcast.simulation import run_compression
 
@@ -143,14 +152,16 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
         The targets were not met within ``max_runs``, or a knob hit its bound.
     """
     folder = Path(folder)
+    binary = Path(binary) if binary else engine.binary_path()
     micro = start
     history: dict[str, list[tuple[float, float]]] = {prop: [] for prop in KNOBS}
     iterations: list[dict] = []
     unreachable: dict = {}  # Poisson's ratio left at nu_b's bound ("closest")
     for run in range(1, max_runs + 1):
-        result = run_compression(folder / f"iteration_{run:02d}", sample, micro, loading,
-                                 binary=binary)
-        summary = result.summary
+        iteration = folder / f"iteration_{run:02d}"
+        summary = _finished_run(iteration, sample, micro, loading, binary)
+        if summary is None:
+            summary = run_compression(iteration, sample, micro, loading, binary=binary).summary
         misses = targets.misses(summary)
         iterations.append({"run": run, "micro": micro.rock_parameters(),
                            **{prop: summary[prop] for prop in (*KNOBS, "critical_strain")},
@@ -176,6 +187,20 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
                            f"{_describe(iterations[-1])}")
 
 
+def _finished_run(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
+                  binary: Path) -> dict | None:
+    """The summary of a finished run in ``folder`` made with exactly these parameters, if any."""
+    try:
+        summary = read_json(folder / "macro.json")
+    except OutputError:  # never run, or unfinished
+        return None
+    made_with = {"sample": dataclasses.asdict(sample), "micro": dataclasses.asdict(micro),
+                 "loading": dataclasses.asdict(loading), "engine": str(binary),
+                 "stop_reason": FAILED}
+    same = all(summary.get(key) == value for key, value in made_with.items())
+    return summary if same else None
+
+
 def calibrate_rock(folder: Path, rock: dict, settings: dict, sample_settings: dict,
                    loading_settings: dict, *, binary: Path | None = None) -> dict:
     """Calibrate one rock of the config, from its micro-parameters to the middle of
@@ -195,7 +220,7 @@ def rock_micro(rock: dict, calibration_report: Path | str | None) -> dict:
     else the config's."""
     if calibration_report is None:
         return rock["micro"]
-    return json.loads(Path(calibration_report).read_text())["micro"]
+    return read_json(calibration_report)["micro"]
 
 
 def _finish(folder: Path, micro: MicroParameters, targets: Targets, iterations: list[dict],
