@@ -1,5 +1,5 @@
-"""Calibration on a cheap rock: reaches E and UCS targets in few runs, and
-names a target that its knob cannot reach."""
+"""Calibration on a cheap rock: reaches E and UCS targets in few runs, names a
+target that its knob cannot reach, and resumes an interrupted calibration."""
 
 from __future__ import annotations
 
@@ -20,11 +20,22 @@ def reference(tmp_path_factory, liggghts):
                            SMALL_LOADING).summary
 
 
-def test_reaches_e_and_ucs_targets_within_few_runs(reference, tmp_path):
-    targets = Targets(youngs_modulus=1.4 * reference["youngs_modulus"],
-                      ucs=0.75 * reference["ucs"],
-                      poisson_ratio=reference["poisson_ratio"], poisson_tolerance=0.05)
-    report = calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=6)
+def stiffer_and_weaker(reference: dict) -> Targets:
+    return Targets(youngs_modulus=1.4 * reference["youngs_modulus"], ucs=0.75 * reference["ucs"],
+                   poisson_ratio=reference["poisson_ratio"], poisson_tolerance=0.05)
+
+
+@pytest.fixture(scope="module")
+def calibrated(reference, tmp_path_factory):
+    """An uninterrupted calibration: its folder and report."""
+    folder = tmp_path_factory.mktemp("calibrated")
+    return folder, calibrate(folder, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING,
+                             stiffer_and_weaker(reference), max_runs=6)
+
+
+def test_reaches_e_and_ucs_targets_within_few_runs(reference, calibrated):
+    tmp_path, report = calibrated
+    targets = stiffer_and_weaker(reference)
     assert report["runs"] <= 6
     final = report["iterations"][-1]
     assert final["youngs_modulus"] == pytest.approx(targets.youngs_modulus, rel=0.02)
@@ -32,6 +43,25 @@ def test_reaches_e_and_ucs_targets_within_few_runs(reference, tmp_path):
     assert report["micro"]["E_b"] > SMALL_ROCK.E_b and report["micro"]["c_b"] < SMALL_ROCK.c_b
     saved = json.loads((tmp_path / "calibration.json").read_text())
     assert saved["micro"] == report["micro"] and len(saved["iterations"]) == report["runs"]
+
+
+def without_wall_times(report: dict) -> dict:
+    return {**report, "wall_time": None,
+            "iterations": [{**i, "wall_time": None} for i in report["iterations"]]}
+
+
+def test_an_interrupted_calibration_resumes_from_its_last_finished_iteration(
+        reference, calibrated, tmp_path):
+    _, uninterrupted = calibrated
+    assert uninterrupted["runs"] >= 2  # else nothing is left to resume
+    targets = stiffer_and_weaker(reference)
+    with pytest.raises(CalibrationError):  # stopped after its first iteration
+        calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=1)
+    first = tmp_path / "iteration_01" / "macro.json"
+    finished_at = first.stat().st_mtime_ns
+    resumed = calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=6)
+    assert first.stat().st_mtime_ns == finished_at  # read back, not run again
+    assert without_wall_times(resumed) == without_wall_times(uninterrupted)
 
 
 def test_unreachable_poisson_ratio_is_reported(reference, tmp_path):

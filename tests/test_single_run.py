@@ -14,7 +14,7 @@ import yaml
 from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
-from failcast.macro import MacroError, failure_index, macro_properties
+from failcast.macro import MacroError, StoppedBeforeFailure, failure_index, macro_properties
 from failcast.parameters import MicroParameters
 from failcast.quantities import CHECKPOINT_COLUMNS, FEATURES
 from failcast.simulation import run_compression
@@ -84,6 +84,33 @@ def test_time_step_above_critical_is_refused_with_the_log_named(tmp_path, ligggh
         compress(tmp_path, dt_fraction=1.5)
     assert str(tmp_path / "in.compression.log") in str(failure.value)
     assert not (tmp_path / "macro.json").exists()
+    stop = json.loads((tmp_path / "stop.json").read_text())
+    assert stop["stop_reason"] == "error" and "critical time step" in stop["refused"]
+
+
+@pytest.mark.engine
+def test_a_run_records_that_it_failed(reference):
+    assert reference.summary["stop_reason"] == "failed"
+    stop = json.loads((reference.folder / "stop.json").read_text())
+    assert stop == {"stop_reason": "failed", "refused": None}
+
+
+@pytest.mark.engine
+def test_a_run_stopped_by_the_step_cap_is_refused(reference, tmp_path):
+    # the reference's checkpoint before its stop: the stress was still above the stop level
+    cap = reference.summary["steps"] - SMALL_LOADING.checkpoint_every
+    with pytest.raises(StoppedBeforeFailure, match=f"loading.max_steps = {cap}") as refusal:
+        compress(tmp_path, max_steps=cap)
+    assert "raise loading.max_steps" in str(refusal.value)
+    assert not (tmp_path / "macro.json").exists()
+    assert json.loads((tmp_path / "stop.json").read_text())["stop_reason"] == "step_cap"
+
+
+@pytest.mark.engine
+def test_a_run_that_never_weakens_names_the_step_cap(tmp_path, liggghts):
+    unbreakable = dataclasses.replace(SMALL_ROCK, c_b=1e12)
+    with pytest.raises(StoppedBeforeFailure, match="step cap"):
+        compress(tmp_path, unbreakable, max_steps=3000)
 
 
 def test_bad_micro_parameters_are_named():
@@ -149,6 +176,9 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
                                                              "r_max", "density")},
         "significant_change": {"c_b": 1.3}, "laboratory": {}}}
     del config["rocks"]["tiny"]["micro"]["damping"]
+    # a rock without laboratory ranges: nothing to calibrate to, nor the benchmark's rock1
+    config["calibration"]["enabled"] = False
+    config["benchmark"]["rock"] = "tiny"
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     assert rock_cli(["tiny", "--config", str(path), "--out", str(tmp_path / "run"),

@@ -3,15 +3,19 @@
 One smoke run in a scratch working directory feeds all tests here: every
 table and figure exists, datasets have the schema, metrics are finite, the
 verification covers all eight tests, a second invocation has nothing to do,
-an interrupted run resumes without recomputing finished runs, and the
-run-time-against-error benchmark target writes its table, plot and
-recommendation.
+edits that change no run (reordered keys, defaults written out, a display
+name, dropping a rock) schedule no simulation or calibration, a missing or
+damaged run output is found, an interrupted run resumes without recomputing
+finished runs, and the run-time-against-error benchmark target writes its
+table, plot and recommendation.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
+import shutil
 import signal
 import subprocess
 import time
@@ -20,6 +24,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from snakemake.utils import update_config
 
 from failcast.quantities import FEATURES
 
@@ -85,8 +90,11 @@ def test_metrics_are_finite_and_verification_covers_all_eight_tests(smoke):
     # the grouped protocol never shares a run between training and hold-out
     assert (metrics[metrics.protocol == "grouped"].shared_runs == 0).all()
     verification = pd.read_csv(smoke / "results/tables/verification.csv")
-    tests = {run.split("_")[1] for run in verification.run}
-    assert tests == {f"test{r}{k}" for r in range(1, 5) for k in (1, 2)}
+    assert set(verification.run) == {f"rock{r}_test{k}" for r in range(1, 5) for k in (1, 2)}
+    # the paper's names of the eight tests reach the side-by-side table
+    paper = pd.read_csv(smoke / "results/tables/paper_vs_failcast.csv")
+    named = paper[paper.section == "3.5 verification R²"]
+    assert len(named) == 16 and (named["failcast (random split)"].astype(str) != "").all()
     assert verification[["r2", "mae", "mse"]].notna().all().all()
     assert len(verification) == 8 * 2 * 2
 
@@ -95,6 +103,94 @@ def test_a_second_invocation_has_nothing_to_do(smoke):
     again = snakemake(smoke, "--dry-run")
     assert again.returncode == 0
     assert "Nothing to be done" in again.stdout + again.stderr
+
+
+def smoke_config() -> dict:
+    """The smoke profile's config as Snakemake merges it (config.yaml, then smoke.yaml)."""
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    update_config(config, yaml.safe_load((REPO / "config" / "smoke.yaml").read_text()))
+    return config
+
+
+def scheduled(workdir: Path, config: dict, tmp_path: Path) -> dict[str, int]:
+    """Rule -> jobs a dry run on ``config`` (keys in the order given) would run."""
+    path = tmp_path / "edited.yaml"
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
+    dry = snakemake(workdir, "--configfile", str(path), "--dry-run")
+    assert dry.returncode == 0, dry.stderr[-3000:]
+    rules = re.findall(r"^(?:local)?rule (\w+):$", dry.stdout + dry.stderr, flags=re.MULTILINE)
+    return {rule: rules.count(rule) for rule in set(rules)}
+
+
+def reordered(config: dict) -> dict:
+    for section in ("loading", "calibration"):
+        config[section] = dict(reversed(list(config[section].items())))
+    return config
+
+
+def defaults_written_out(config: dict) -> dict:
+    config["loading"].update(max_steps=400000, min_stop_strain=0.0, friction=0.6)
+    config["rocks"]["rock1"]["micro"]["radius_multiplier"] = 1.0
+    return config
+
+
+def display_edits(config: dict) -> dict:
+    config["rocks"]["rock1"]["name"] = "Sandstone 1, renamed"
+    config["rocks"]["rock1"]["paper"]["computational_time"] = 300.0
+    config["calibration"]["max_runs"] += 3
+    return config
+
+
+def first_rock_dropped(config: dict) -> dict:
+    del config["rocks"]["rock1"]
+    config["benchmark"]["rock"] = "rock2"
+    return config
+
+
+@pytest.mark.parametrize("edit", [reordered, defaults_written_out, display_edits,
+                                  first_rock_dropped])
+def test_an_edit_that_changes_no_run_reruns_no_simulation(smoke, tmp_path, edit):
+    jobs = scheduled(smoke, edit(smoke_config()), tmp_path)
+    assert not {"simulate", "calibrate"} & set(jobs), jobs
+
+
+def test_a_changed_draw_reruns_the_simulations(smoke, tmp_path):
+    config = smoke_config()
+    config["study"]["spread"]["c_b"] *= 1.5  # moves every run's c_b draw but no calibration
+    jobs = scheduled(smoke, config, tmp_path)
+    assert jobs.get("simulate") == 4 * (config["study"]["training_runs"] + 1), jobs
+    assert "calibrate" not in jobs
+
+
+@pytest.fixture
+def smoke_copy(smoke, tmp_path):
+    """A copy of the finished smoke directory (modification times kept) to damage."""
+    copy = tmp_path / "smoke"
+    shutil.copytree(smoke, copy, symlinks=True)
+    return copy
+
+
+def test_a_deleted_run_summary_is_made_again(smoke_copy):
+    summary = smoke_copy / "results/runs/rock3_test1/macro.json"
+    summary.unlink()
+    listed = snakemake(smoke_copy, "--summary")
+    line = next(row for row in listed.stdout.splitlines()
+                if row.startswith(str(summary.relative_to(smoke_copy))))
+    assert line.split("\t")[-2:] == ["missing", "update pending"], line
+    dry = snakemake(smoke_copy, "--dry-run")
+    assert re.search(r"^rule simulate:$", dry.stdout, flags=re.MULTILINE), dry.stdout[-3000:]
+    assert "wildcards: run=rock3_test1" in dry.stdout
+
+
+def test_a_damaged_run_table_is_named_with_the_command_that_redoes_it(smoke_copy):
+    table = "results/runs/rock2_test2/checkpoints.parquet"
+    damaged = smoke_copy / table
+    damaged.write_bytes(damaged.read_bytes()[:100])
+    rerun = snakemake(smoke_copy, "--until", "dataset", timeout=600)
+    assert rerun.returncode != 0
+    log = (smoke_copy / "logs/dataset/verification.log").read_text()
+    assert f"{table} is not a readable Parquet table" in log
+    assert f"snakemake --cores 2 --forcerun {table}" in log
 
 
 def finished_runs(snakemake_log: Path) -> set[str]:

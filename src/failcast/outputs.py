@@ -22,7 +22,7 @@ def redo_command(path: Path | str) -> str:
 
 def _unreadable(path: Path | str, what: str, error: Exception) -> OutputError:
     if Path(path).is_dir():
-        reason = "it is a directory; remove it"
+        reason = "it is a directory"  # --forcerun removes it
     else:
         reason = f"{type(error).__name__}: {error}"
     return OutputError(f"{path} is not a readable {what} ({reason}); make it again with "

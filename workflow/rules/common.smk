@@ -161,9 +161,13 @@ def rock_outputs(rock):
         if config["calibration"]["enabled"]
         else []
     )
+    runs = [r.run_id for r in RUNS.values() if r.rock == rock]
+    # both results of every run: a deleted one is made again, even when
+    # nothing downstream has to be
     return (
         calibration
-        + run_tables([r.run_id for r in RUNS.values() if r.rock == rock])
+        + run_tables(runs)
+        + run_summaries(runs)
         + [
             rules.stress_strain_figure.output.figure.format(rock=rock),
             rules.sample_figure.output.figure.format(rock=rock),
