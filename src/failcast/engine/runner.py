@@ -62,8 +62,9 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
 
     More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
     ``srun`` on a cluster).  ``variables`` become ``-var NAME VALUE``.  A
-    failing run raises EngineError naming the log and the engine's first
-    ERROR line.
+    failing run raises EngineError naming the log and why: the engine's first
+    ERROR line, else the signal that killed it or its last lines; so does a
+    binary that cannot run or writes no log.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
     _check_runnable(binary)
