@@ -49,9 +49,9 @@ def engine_and_calibration(rock):
     return inputs
 
 
-# ---- rule params: only what a rule uses, normalised (keys sorted, defaults
-# filled in by the validation), so that reordered keys, a default written out,
-# a display name or the paper's numbers rerun nothing
+# ---- params of the rules: only what a rule uses, normalised (keys sorted,
+# defaults filled in by the validation), so that reordered keys, a default
+# written out, a display name or the paper's numbers rerun nothing
 
 
 def simulated_rock(rock):
