@@ -2,28 +2,33 @@
 
 Per rock, ``training_runs`` training runs draw each varied micro-parameter
 uniformly within +-spread (relative) of the rock's calibrated
-micro-parameters; two verification runs follow: ``test<R>1`` is drawn the
-same way (slightly modified, unseen parameters) and ``test<R>2`` multiplies
-one micro-parameter by the rock's stated factor so that one macro-property
-clearly differs (significantly modified).  The designs ask two questions:
+micro-parameters; two verification runs follow: ``<rock>_test1`` is drawn
+the same way (slightly modified, unseen parameters) and ``<rock>_test2``
+multiplies one micro-parameter by the rock's stated factor so that one
+macro-property clearly differs (significantly modified).  The paper calls
+them test<N>1 and test<N>2, N being the rock's ``paper.number``.  The
+designs ask two questions:
 
 - ``paper`` (the default): does the paper's result reproduce?  As in the
   paper, all runs of a rock share one packing, the one its calibration ran
   on (seed ``sample.seed``), and the draws stay within the paper's relative
   ranges (spread ``from_paper``: each rock's own E_b and c_b ranges, e.g.
   +-0.17 % and +-0.67 % for rock 1), so the verification runs are
-  near-duplicates of the training runs, as the paper's test<R>1 were.
+  near-duplicates of the training runs, as the paper's test<N>1 were.
 - ``generalise``: does the method carry to a new sample?  Every run packs a
   sample of its own (training seeds ``sample.seed + index``, verification
   seeds clear of them), with wider draws.
 
 Everything follows from the config and its seeds, so the plan is the same on
-every machine.
+every machine, and a run's id and draws follow from its rock's id, never
+from the rock's place in the config: adding, dropping or reordering a rock
+leaves every other rock's runs as they were.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import hashlib
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -53,6 +58,10 @@ class RunSpec:
         return {"run": self.run_id, "rock": self.rock, "split": self.split, "kind": self.kind,
                 "design": self.design}
 
+    def as_params(self) -> dict:
+        """The spec as plain values: rule params Snakemake compares (a dataclass it ignores)."""
+        return asdict(self)
+
 
 def paper_spread(rock: dict) -> dict:
     """Relative half-widths of the E_b and c_b ranges the paper reports for a rock."""
@@ -68,6 +77,20 @@ def design_spread(config: dict, design: str, rock: dict) -> dict:
     """The relative half-widths of a design's draws for one rock."""
     spread = config["study"]["designs"][design]["spread"]
     return paper_spread(rock) if spread == FROM_PAPER else spread
+
+
+def rock_stream(rock_id: str) -> int:
+    """A stable number for a rock id (the first 8 bytes of its SHA-256): the
+    rock's draws depend on its id, not on its place in the config."""
+    return int.from_bytes(hashlib.sha256(rock_id.encode()).digest()[:8], "little")
+
+
+def paper_test_name(rocks: dict, run_id: str) -> str | None:
+    """The paper's name (``test11`` ... ``test42``) of verification run ``run_id``,
+    if its rock (in the config's ``rocks``) gives its ``paper.number``."""
+    rock_id, _, which = run_id.rpartition("_test")
+    number = rocks.get(rock_id, {}).get("paper", {}).get("number")
+    return None if number is None else f"test{number}{which}"
 
 
 def _drawn_factors(spread: dict, rng: np.random.Generator) -> dict:
@@ -89,7 +112,7 @@ def plan(config: dict, design: str = "paper") -> dict[str, RunSpec]:
     Returns
     -------
     dict of str to RunSpec
-        Run id (``<rock>_train<NN>``, ``<rock>_test<R>1``, ``<rock>_test<R>2``) to
+        Run id (``<rock>_train<NN>``, ``<rock>_test1``, ``<rock>_test2``) to
         its specification, rock by rock, training runs first.  Micro-parameters
         are factors (dimensionless) on the rock's calibrated values; packing
         seeds are integers.
@@ -97,7 +120,7 @@ def plan(config: dict, design: str = "paper") -> dict[str, RunSpec]:
     Examples
     --------
     >>> runs = plan(failcast.config.load())
-    >>> runs["rock1_test12"].factors
+    >>> runs["rock1_test2"].factors
     {'c_b': 1.3}
     """
     if design not in DESIGNS:
@@ -106,9 +129,9 @@ def plan(config: dict, design: str = "paper") -> dict[str, RunSpec]:
     base_seed = config["sample"]["seed"]
     shared_packing = design == "paper"
     runs: dict[str, RunSpec] = {}
-    for number, (rock_id, rock) in enumerate(config["rocks"].items(), start=1):
-        # one generator per rock: adding a rock leaves the others' draws alone
-        rng = np.random.default_rng([study["seed"], number])
+    for rock_id, rock in config["rocks"].items():
+        # one generator per rock, seeded by its id: other rocks never move its draws
+        rng = np.random.default_rng([study["seed"], rock_stream(rock_id)])
         spread = design_spread(config, design, rock)
         for index in range(study["training_runs"]):
             run_id = f"{rock_id}_train{index + 1:02d}"
@@ -117,10 +140,11 @@ def plan(config: dict, design: str = "paper") -> dict[str, RunSpec]:
                                    _drawn_factors(spread, rng), particle_dumps=index == 0,
                                    design=design)
         slightly = _drawn_factors(spread, rng)
-        significantly = dict(rock["significant_change"])
+        significantly = {name: rock["significant_change"][name]
+                         for name in sorted(rock["significant_change"])}
         for suffix, kind, factors in (("1", "slightly modified", slightly),
                                       ("2", "significantly modified", significantly)):
-            run_id = f"{rock_id}_test{number}{suffix}"
+            run_id = f"{rock_id}_test{suffix}"
             seed = base_seed if shared_packing else base_seed + VERIFICATION_SEED_OFFSET + int(suffix)
             runs[run_id] = RunSpec(run_id, rock_id, "verification", kind, seed, factors,
                                    particle_dumps=False, design=design)

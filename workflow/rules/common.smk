@@ -2,8 +2,12 @@
 # function and every list of outputs more than one rule takes.
 from failcast import config as configuration
 from failcast import engine, study, tradeoff
+from failcast.calibration import KNOBS
 from failcast.quantities import PROTOCOLS, TARGETS
 
+# Snakemake's own YAML reading keeps the last of a key given twice: refuse it
+for configfile in workflow.configfiles:
+    configuration.read(configfile)
 configuration.validate(config)
 DESIGNS = study.DESIGNS
 RUNS = {design: study.plan(config, design) for design in DESIGNS}
@@ -33,7 +37,7 @@ def packed_sample(rock, seed):
 
 
 def rock_geometry(wildcards):
-    return config["rocks"][wildcards.rock]["geometry"]
+    return configuration.normalised(config["rocks"][wildcards.rock]["geometry"])
 
 
 def runs_of(design, split, rock=None):
@@ -64,27 +68,66 @@ def calibration_inputs(wildcards):
     }
 
 
+# ---- params of the rules: only what a rule uses, normalised (keys sorted,
+# defaults filled in by the validation), so that reordered keys, a default
+# written out, a display name or the paper's numbers rerun nothing
+
+
 def simulated_rock(rock):
     """What a simulation takes from a rock's config: a change reruns only its runs."""
     settings = config["rocks"][rock]
-    return {"geometry": settings["geometry"], "micro": settings["micro"]}
+    return configuration.normalised({"geometry": settings["geometry"], "micro": settings["micro"]})
+
+
+def loading_settings():
+    return configuration.normalised(config["loading"])
+
+
+def sample_settings():
+    # a geometry override is already part of every rock's geometry
+    return configuration.normalised(
+        {k: v for k, v in config["sample"].items() if k != "geometry_override"}
+    )
+
+
+def calibration_settings():
+    # max_runs only bounds the search (a calibration that finished within it
+    # stands); enabled decides whether the rule runs at all
+    return configuration.normalised(
+        {k: v for k, v in config["calibration"].items() if k not in ("enabled", "max_runs")}
+    )
+
+
+def calibrated_rock(wildcards):
+    """What a calibration takes from a rock's config: a changed target reruns this rock only."""
+    settings = config["rocks"][wildcards.rock]
+    laboratory = {name: settings["laboratory"][name] for name in KNOBS}
+    return {**simulated_rock(wildcards.rock), "laboratory": configuration.normalised(laboratory)}
+
+
+def planned_run(wildcards):
+    return RUNS[wildcards.design][wildcards.run]
 
 
 def simulation_inputs(wildcards):
-    spec = run_spec(wildcards)
+    spec = planned_run(wildcards)
     return {**engine_and_calibration(spec.rock), "sample": packed_sample(spec.rock, spec.seed)}
 
 
 def run_spec(wildcards):
-    return RUNS[wildcards.design][wildcards.run]
+    return configuration.normalised(planned_run(wildcards).as_params())
 
 
 def run_rock(wildcards):
-    return simulated_rock(run_spec(wildcards).rock)
+    return simulated_rock(planned_run(wildcards).rock)
 
 
 def rock_config(wildcards):
-    return config["rocks"][wildcards.rock]
+    return configuration.normalised(config["rocks"][wildcards.rock])
+
+
+def learning_settings():
+    return configuration.normalised(config["learning"])
 
 
 def split_tables(wildcards):
@@ -159,9 +202,12 @@ def rock_outputs(rock, design="paper"):
         rules.rock_table.output.csv,
     ]
     runs = [r.run_id for r in RUNS[design].values() if r.rock == rock]
+    # both results of every run: a deleted one is made again, even when
+    # nothing downstream has to be
     return (
         calibration
         + run_tables(design, runs)
+        + run_summaries(design, runs)
         + [path.format(design=design, rock=rock) for path in per_rock]
     )
 
@@ -198,6 +244,19 @@ def design_comparison_inputs(wildcards):
     }
 
 
+def sweep_run_settings(wildcards):
+    """What one sweep run takes from the benchmark section."""
+    return configuration.normalised({k: BENCHMARK[k] for k in ("rock", "reference")})
+
+
+def benchmark_settings():
+    return configuration.normalised(BENCHMARK)
+
+
 def sweep_summaries(wildcards):
     # every point on each packing seed, against that seed's reference
     return expand(rules.tradeoff_run.output.summary, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])
+
+
+def sweep_tables(wildcards):
+    return expand(rules.tradeoff_run.output.table, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])

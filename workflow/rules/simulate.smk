@@ -11,7 +11,7 @@ rule pack:
         "benchmarks/pack/{rock}_seed{seed}.tsv"
     params:
         geometry=rock_geometry,
-        sample=config["sample"],
+        sample=sample_settings(),
     script:
         "../scripts/pack.py"
 
@@ -32,7 +32,7 @@ rule simulate:
     params:
         spec=run_spec,
         rock=run_rock,
-        loading=config["loading"],
-        sample=config["sample"],
+        loading=loading_settings(),
+        sample=sample_settings(),
     script:
         "../scripts/simulate.py"
