@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "atom_vec_bond_gran.h"
-#include "bond_gran_exclusion.h"
+#include "bond_gran_history.h"
 #include "atom.h"
 #include "comm.h"
 #include "error.h"

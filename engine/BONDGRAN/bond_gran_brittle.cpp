@@ -8,13 +8,14 @@
 #include <string.h>
 #include <vector>
 #include "bond_gran_brittle.h"
-#include "bond_gran_exclusion.h"
+#include "bond_gran_history.h"
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
 #include "fix.h"
 #include "force.h"
 #include "math_const.h"
+#include "math_extra.h"
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -28,33 +29,32 @@ static const char REBUILD_FIX_ID[] = "failcast_bond_rebuild";
 static const double NO_BOND_LIMIT = 1.0e300;
 static const double PRINTED_ROUNDING = 1.0e-12;
 
+/* What the force loop needs of one bond that does not change while the bond
+   lives: its springs, dashpots and strength factors.  Worked out once per
+   bond-list entry (see bond_terms) instead of at every step, which saves the
+   loop a dozen divisions and square roots per bond. */
+struct BondGranBrittle::BondTerms {
+  double k_normal, k_shear, k_twist, k_bend;
+  double per_area, radius_per_inertia, radius_per_polar;  // sigma, tau from forces
+  double tensile_strength;                                 // c_b / tan_phi_b
+  double damp_normal, damp_shear, damp_twist, damp_bend;   // dashpot coefficients
+};
+
 namespace {
-
-inline double dot3(const double *a, const double *b)
-{
-  return a[0]*b[0] + a[1]*b[1] + a[2]*b[2];
-}
-
-inline void cross3(const double *a, const double *b, double *out)
-{
-  out[0] = a[1]*b[2] - a[2]*b[1];
-  out[1] = a[2]*b[0] - a[0]*b[2];
-  out[2] = a[0]*b[1] - a[1]*b[0];
-}
 
 /* A vector stored perpendicular to the bond axis (shear force, bending
    moment) follows the pair: spin it with the pair's mean rotation about the
    axis, then drop what now points along the new axis, keeping its length. */
 inline void carry_into_frame(double *vec, const double *axis, double spin_angle)
 {
-  const double length_sq = dot3(vec,vec);
+  const double length_sq = MathExtra::dot3(vec,vec);
   if (length_sq == 0.0) return;
   double turned[3];
-  cross3(axis,vec,turned);
+  MathExtra::cross3(axis,vec,turned);
   for (int k = 0; k < 3; k++) vec[k] += spin_angle*turned[k];
-  const double along = dot3(vec,axis);
+  const double along = MathExtra::dot3(vec,axis);
   for (int k = 0; k < 3; k++) vec[k] -= along*axis[k];
-  const double new_length_sq = dot3(vec,vec);
+  const double new_length_sq = MathExtra::dot3(vec,vec);
   if (new_length_sq > 0.0) {
     const double scale = sqrt(length_sq/new_length_sq);
     for (int k = 0; k < 3; k++) vec[k] *= scale;
@@ -87,22 +87,140 @@ inline double spring_energy(const BondSprings &k, double stretch, const double *
 {
   const double *shear = &hist[BondGran::SHEAR], *bend = &hist[BondGran::BEND];
   const double twist = hist[BondGran::TWIST];
-  return 0.5*k.normal*stretch*stretch + 0.5*dot3(shear,shear)/k.shear
-         + 0.5*twist*twist/k.twist + 0.5*bending_factor*dot3(bend,bend)/k.bend;
+  return 0.5*k.normal*stretch*stretch + 0.5*MathExtra::dot3(shear,shear)/k.shear
+         + 0.5*twist*twist/k.twist + 0.5*bending_factor*MathExtra::dot3(bend,bend)/k.bend;
+}
+
+using BondTerms = BondGranBrittle::BondTerms;
+
+/* Relative motion of a bonded pair, b against a, in the bond's frame. */
+struct PairMotion {
+  double axis[3];            // unit vector from a to b
+  double length;             // centre distance
+  double lever_a, lever_b;   // distances from the centres to where the shear force acts
+  double slip_n, slip_t[3];  // velocity of b's shear-force point relative to a's: along, across the axis
+  double spin_n, spin_t[3];  // angular velocity of b relative to a: along, across the axis
+  double pair_spin;          // mean angular velocity of the pair about the axis
+};
+
+/* Loads on b (a receives the opposite force): normal force along the axis
+   (negative pulls b towards a), shear force, twisting and bending moment. */
+struct BondLoads {
+  double normal;
+  double shear[3];
+  double twist;
+  double bend[3];
+};
+
+/* The axis, and the velocities of b's shear-force point and spin relative
+   to a's, split along and across the axis.  False when the centres coincide. */
+inline bool relative_motion(double **x, double **v, double **omega, const double *radius,
+                            int a, int b, bool lever_midpoint, PairMotion &m)
+{
+  MathExtra::sub3(x[b],x[a],m.axis);
+  m.length = sqrt(MathExtra::dot3(m.axis,m.axis));
+  if (m.length <= 0.0) return false;
+  const double inverse_length = 1.0/m.length;
+  for (int c = 0; c < 3; c++) m.axis[c] *= inverse_length;
+
+  m.lever_a = lever_midpoint ? 0.5*m.length : radius[a];
+  m.lever_b = lever_midpoint ? 0.5*m.length : radius[b];
+  double spin_a[3], spin_b[3];
+  MathExtra::cross3(omega[a],m.axis,spin_a);
+  MathExtra::cross3(omega[b],m.axis,spin_b);
+  double slip[3], rel_spin[3];
+  for (int c = 0; c < 3; c++) {
+    slip[c] = (v[b][c] - m.lever_b*spin_b[c]) - (v[a][c] + m.lever_a*spin_a[c]);
+    rel_spin[c] = omega[b][c] - omega[a][c];
+  }
+  m.slip_n = MathExtra::dot3(slip,m.axis);
+  m.spin_n = MathExtra::dot3(rel_spin,m.axis);
+  for (int c = 0; c < 3; c++) {
+    m.slip_t[c] = slip[c] - m.slip_n*m.axis[c];
+    m.spin_t[c] = rel_spin[c] - m.spin_n*m.axis[c];
+  }
+  double mean_spin[3];
+  for (int c = 0; c < 3; c++) mean_spin[c] = 0.5*(omega[a][c] + omega[b][c]);
+  m.pair_spin = MathExtra::dot3(mean_spin,m.axis);
+  return true;
+}
+
+/* Springs: carry the stored shear force and bending moment along with the
+   pair's rotation, add this step's increments, return the elastic loads. */
+inline void elastic_forces(double *hist, const PairMotion &m, const BondTerms &k, double dt,
+                           double bending_factor, BondLoads &elastic)
+{
+  double *shear = &hist[SHEAR], *bend = &hist[BEND];
+  const double pair_spin = m.pair_spin*dt;
+  carry_into_frame(shear,m.axis,pair_spin);
+  carry_into_frame(bend,m.axis,pair_spin);
+  for (int c = 0; c < 3; c++) {
+    shear[c] -= k.k_shear*m.slip_t[c]*dt;
+    bend[c] -= k.k_bend*m.spin_t[c]*dt;
+  }
+  hist[TWIST] -= k.k_twist*m.spin_n*dt;
+
+  elastic.normal = -k.k_normal*(m.length - hist[LENGTH0]);  // a stretched bond pulls b back
+  for (int c = 0; c < 3; c++) {
+    elastic.shear[c] = shear[c];
+    elastic.bend[c] = bending_factor*bend[c];
+  }
+  elastic.twist = hist[TWIST];
+}
+
+/* Mohr-Coulomb test on the bond's cross-section: sigma from the normal
+   force and the applied bending moment (tension positive), tau from the
+   shear force and the twisting moment. */
+inline bool breaks(const double *hist, const BondLoads &elastic, const BondTerms &k,
+                   double bending_factor, double cohesion, double tan_friction)
+{
+  const double normal_force = -elastic.normal;  // tension positive
+  const double bend_applied = bending_factor*sqrt(MathExtra::dot3(&hist[BEND],&hist[BEND]));
+  const double sigma = normal_force*k.per_area + bend_applied*k.radius_per_inertia;
+  const double tau = sqrt(MathExtra::dot3(&hist[SHEAR],&hist[SHEAR]))*k.per_area
+                     + fabs(hist[TWIST])*k.radius_per_polar;
+  return sigma >= k.tensile_strength || tau >= cohesion - sigma*tan_friction;
+}
+
+/* Dashpots: viscous loads on b against the relative velocities. */
+inline void damping_forces(const PairMotion &m, const BondTerms &k, BondLoads &damping)
+{
+  damping.normal = -(k.damp_normal*m.slip_n);
+  damping.twist = -(k.damp_twist*m.spin_n);
+  for (int c = 0; c < 3; c++) {
+    damping.shear[c] = -(k.damp_shear*m.slip_t[c]);
+    damping.bend[c] = -(k.damp_bend*m.spin_t[c]);
+  }
+}
+
+/* Add the loads to the local ends: b gets the force and the moment, a the
+   opposite, and the shear force turns each particle at its lever arm. */
+inline void apply_loads(double **f, double **torque, int nlocal, int a, int b,
+                        const PairMotion &m, const BondLoads &elastic, const BondLoads &damping)
+{
+  double force_b[3], moment_b[3], shear_b[3];
+  for (int c = 0; c < 3; c++) {
+    shear_b[c] = elastic.shear[c] + damping.shear[c];
+    force_b[c] = (elastic.normal + damping.normal)*m.axis[c] + shear_b[c];
+    moment_b[c] = (elastic.twist + damping.twist)*m.axis[c] + elastic.bend[c] + damping.bend[c];
+  }
+  double arm_torque[3];
+  MathExtra::cross3(m.axis,shear_b,arm_torque);
+  if (a < nlocal) {
+    for (int c = 0; c < 3; c++) {
+      f[a][c] -= force_b[c];
+      torque[a][c] += -m.lever_a*arm_torque[c] - moment_b[c];
+    }
+  }
+  if (b < nlocal) {
+    for (int c = 0; c < 3; c++) {
+      f[b][c] += force_b[c];
+      torque[b][c] += -m.lever_b*arm_torque[c] + moment_b[c];
+    }
+  }
 }
 
 }  // namespace
-
-/* What the force loop needs of one bond that does not change while the bond
-   lives: its springs, dashpots and strength factors.  Worked out once per
-   bond-list entry (see bond_terms) instead of at every step, which saves the
-   loop a dozen divisions and square roots per bond. */
-struct BondGranBrittle::BondTerms {
-  double k_normal, k_shear, k_twist, k_bend;
-  double per_area, radius_per_inertia, radius_per_polar;  // sigma, tau from forces
-  double tensile_strength;                                 // c_b / tan_phi_b
-  double damp_normal, damp_shear, damp_twist, damp_bend;   // dashpot coefficients
-};
 
 /* ---------------------------------------------------------------------- */
 
@@ -330,7 +448,7 @@ void BondGranBrittle::check_time_step()
     const double *hist = atom->bond_hist[i1][bondlist[n][3]];
     if (is_broken(hist)) continue;
     double d[3] = {x[i2][0]-x[i1][0], x[i2][1]-x[i1][1], x[i2][2]-x[i1][2]};
-    const double length = sqrt(dot3(d,d));
+    const double length = sqrt(MathExtra::dot3(d,d));
     const double length0 = hist[STATE] == UNSET ? length : hist[LENGTH0];
     BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
                   radius[i1],radius[i2],length0);
@@ -378,14 +496,10 @@ void BondGranBrittle::compute(int eflag, int vflag)
     check_pending = false;
   }
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **omega = atom->omega;
-  double **f = atom->f;
-  double **torque = atom->torque;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **f = atom->f, **torque = atom->torque;
   double *radius = atom->radius;
   int *tag = atom->tag;
-  double ***bond_hist = atom->bond_hist;
   const int nlocal = atom->nlocal;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
@@ -405,133 +519,38 @@ void BondGranBrittle::compute(int eflag, int vflag)
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
     const int slot1 = bondlist[n][3];
-    double *own = bond_hist[i1][slot1];
-    if (is_broken(own)) continue;
+    if (is_broken(atom->bond_hist[i1][slot1])) continue;
 
     // Evaluate every bond from its lower-tag end so that the two processors
     // holding a bond across their boundary compute bit-identical histories.
     const int a = tag[i1] < tag[i2] ? i1 : i2;
     const int b = a == i1 ? i2 : i1;
-    const bool partner_local = i2 < nlocal;
 
-    double axis[3] = {x[b][0]-x[a][0], x[b][1]-x[a][1], x[b][2]-x[a][2]};
-    const double length = sqrt(dot3(axis,axis));
-    if (length <= 0.0) error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    const double inverse_length = 1.0/length;
-    for (int c = 0; c < 3; c++) axis[c] *= inverse_length;
-
-    // the copy kept current: the lower-tag atom's when both are here (see
-    // current_history); slot2 is the bond's slot in i2's list, if i2 is local
-    int slot2 = -1;
-    if (partner_local) {
-      const double known = own[a == i1 ? SLOT_HIGHER : SLOT_LOWER];
-      slot2 = (own[STATE] == UNSET || known < 0) ? partner_slot(i2,tag[i1]) : (int) known;
-    }
-    double *hist = (a == i1 || !partner_local) ? own : bond_hist[i2][slot2];
-    double *twin = partner_local ? (hist == own ? bond_hist[i2][slot2] : own) : NULL;
-
-    if (hist[STATE] == UNSET || (partner_local && hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] < 0)) {
-      if (hist[STATE] == UNSET) {
-        for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
-        hist[STATE] = INTACT;
-        hist[LENGTH0] = length;
-      }
-      hist[a == i1 ? SLOT_LOWER : SLOT_HIGHER] = slot1;
-      hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] = slot2;
-      if (twin) memcpy(twin,hist,sizeof(double)*NHISTORY);
-    }
+    PairMotion motion;
+    if (!relative_motion(x,v,omega,radius,a,b,lever_midpoint,motion))
+      error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
+    int slot2;
+    double *twin;
+    double *hist = current_copy(n,a,motion.length,slot2,twin);
     if (!terms_ready[n]) {
       terms[n] = bond_terms(type,a,b,hist[LENGTH0]);
       terms_ready[n] = 1;
     }
     const BondTerms &k = terms[n];
 
-    // relative motion of b against a at the points where the shear force acts
-    const double lever_a = lever_midpoint ? 0.5*length : radius[a];
-    const double lever_b = lever_midpoint ? 0.5*length : radius[b];
-    double spin_a[3], spin_b[3];
-    cross3(omega[a],axis,spin_a);
-    cross3(omega[b],axis,spin_b);
-    double slip[3], rel_spin[3];
-    for (int c = 0; c < 3; c++) {
-      slip[c] = (v[b][c] - lever_b*spin_b[c]) - (v[a][c] + lever_a*spin_a[c]);
-      rel_spin[c] = omega[b][c] - omega[a][c];
-    }
-    const double slip_n = dot3(slip,axis);
-    const double spin_n = dot3(rel_spin,axis);
-    double slip_t[3], spin_t[3];
-    for (int c = 0; c < 3; c++) {
-      slip_t[c] = slip[c] - slip_n*axis[c];
-      spin_t[c] = rel_spin[c] - spin_n*axis[c];
-    }
-
-    // incremental shear force, twisting and bending moments (acting on b)
-    double *shear = &hist[SHEAR], *bend = &hist[BEND];
-    double mean_spin[3];
-    for (int c = 0; c < 3; c++) mean_spin[c] = 0.5*(omega[a][c] + omega[b][c]);
-    const double pair_spin = dot3(mean_spin,axis)*dt;
-    carry_into_frame(shear,axis,pair_spin);
-    carry_into_frame(bend,axis,pair_spin);
-    for (int c = 0; c < 3; c++) {
-      shear[c] -= k.k_shear*slip_t[c]*dt;
-      bend[c] -= k.k_bend*spin_t[c]*dt;
-    }
-    hist[TWIST] -= k.k_twist*spin_n*dt;
-
-    const double stretch = length - hist[LENGTH0];
-    const double normal_force = k.k_normal*stretch;          // tension positive
-    const double bend_applied = bending_factor*sqrt(dot3(bend,bend));
-    const double sigma = normal_force*k.per_area + bend_applied*k.radius_per_inertia;
-    const double tau = sqrt(dot3(shear,shear))*k.per_area
-                       + fabs(hist[TWIST])*k.radius_per_polar;
-    const bool breaks = sigma >= k.tensile_strength
-                        || tau >= cohesion[type] - sigma*tan_friction[type];
-
-    if (breaks) {
-      for (int c = SHEAR; c <= BEND+2; c++) hist[c] = 0.0;  // slots and rest length stay
-      hist[STATE] = BROKEN;
-      hist[BROKEN_AT] = (double) update->ntimestep;
-      // type 0 takes the bond out of the bond list at the next build (so its
-      // atoms may drift apart beyond the ghost cut-off) and out of write_data
-      atom->bond_type[i1][slot1] = 0;
-      if (twin) {
-        memcpy(twin,hist,sizeof(double)*NHISTORY);
-        atom->bond_type[i2][slot2] = 0;
-      }
+    BondLoads elastic;
+    elastic_forces(hist,motion,k,dt,bending_factor,elastic);
+    if (breaks(hist,elastic,k,bending_factor,cohesion[type],tan_friction[type])) {
+      break_bond(hist,i1,slot1,i2,slot2,twin);
       // count each bond once: a bond across processors is listed on both
       if (i2 < nlocal || i1 == a) nbroken_local++;
-    } else {
-      double force_b[3], moment_b[3], shear_total[3];
-      for (int c = 0; c < 3; c++) {
-        shear_total[c] = shear[c] - k.damp_shear*slip_t[c];
-        force_b[c] = (-normal_force - k.damp_normal*slip_n)*axis[c] + shear_total[c];
-        moment_b[c] = (hist[TWIST] - k.damp_twist*spin_n)*axis[c]
-                      + bending_factor*bend[c] - k.damp_bend*spin_t[c];
-      }
-      // the shear force acts at each particle's lever arm along the axis
-      double arm_torque[3];
-      cross3(axis,shear_total,arm_torque);
-      if (a < nlocal) {
-        for (int c = 0; c < 3; c++) {
-          f[a][c] -= force_b[c];
-          torque[a][c] += -lever_a*arm_torque[c] - moment_b[c];
-        }
-      }
-      if (b < nlocal) {
-        for (int c = 0; c < 3; c++) {
-          f[b][c] += force_b[c];
-          torque[b][c] += -lever_b*arm_torque[c] + moment_b[c];
-        }
-      }
-      if (evflag) {
-        const BondSprings springs(youngs[type],poisson[type],radius_multiplier[type],
-                                  radius[a],radius[b],hist[LENGTH0]);
-        const double ebond = spring_energy(springs,stretch,hist,bending_factor);
-        const double fbond = -normal_force/length;
-        ev_tally(a,b,nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
-      }
+      continue;
     }
-
+    BondLoads damping;
+    damping_forces(motion,k,damping);
+    apply_loads(f,torque,nlocal,a,b,motion,elastic,damping);
+    if (evflag)
+      tally_energy_and_virial(a,b,type,motion.length,motion.axis,hist,elastic.normal);
   }
 
   // a broken pair joins the contact model at a neighbor build at most
@@ -541,6 +560,77 @@ void BondGranBrittle::compute(int eflag, int vflag)
     MPI_Allreduce(&nbroken_local,&nbroken_step,1,MPI_INT,MPI_SUM,world);
   if (nbroken_step > 0 && rebuild_fix->next_reneighbor <= update->ntimestep)
     rebuild_fix->next_reneighbor = update->ntimestep + contact_delay;
+}
+
+/* ----------------------------------------------------------------------
+   the history copy kept current for bond-list entry n (the lower-tag
+   atom's when both atoms are here, see current_history), set up at the
+   bond's first evaluation; slot2 is the bond's slot in i2's list and twin
+   i2's copy, when i2 is local (else -1 and NULL)
+------------------------------------------------------------------------- */
+
+double *BondGranBrittle::current_copy(int n, int a, double length, int &slot2, double *&twin)
+{
+  int **bondlist = neighbor->bondlist;
+  const int i1 = bondlist[n][0], i2 = bondlist[n][1], slot1 = bondlist[n][3];
+  double ***bond_hist = atom->bond_hist;
+  double *own = bond_hist[i1][slot1];
+  const bool partner_local = i2 < atom->nlocal;
+
+  slot2 = -1;
+  if (partner_local) {
+    const double known = own[a == i1 ? SLOT_HIGHER : SLOT_LOWER];
+    slot2 = (own[STATE] == UNSET || known < 0) ? partner_slot(i2,atom->tag[i1]) : (int) known;
+  }
+  double *hist = (a == i1 || !partner_local) ? own : bond_hist[i2][slot2];
+  twin = partner_local ? (hist == own ? bond_hist[i2][slot2] : own) : NULL;
+
+  if (hist[STATE] == UNSET || (partner_local && hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] < 0)) {
+    if (hist[STATE] == UNSET) {
+      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
+      hist[STATE] = INTACT;
+      hist[LENGTH0] = length;
+    }
+    hist[a == i1 ? SLOT_LOWER : SLOT_HIGHER] = slot1;
+    hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] = slot2;
+    if (twin) memcpy(twin,hist,sizeof(double)*NHISTORY);
+  }
+  return hist;
+}
+
+/* ----------------------------------------------------------------------
+   a broken bond: no more loads, out of the bond list at the next build
+   (type 0, so its atoms may drift apart beyond the ghost cut-off) and out
+   of write_data; the rest length and the slots stay
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::break_bond(double *hist, int i1, int slot1, int i2, int slot2,
+                                 double *twin) const
+{
+  for (int c = SHEAR; c <= BEND+2; c++) hist[c] = 0.0;
+  hist[STATE] = BROKEN;
+  hist[BROKEN_AT] = (double) update->ntimestep;
+  atom->bond_type[i1][slot1] = 0;
+  if (twin) {
+    memcpy(twin,hist,sizeof(double)*NHISTORY);
+    atom->bond_type[i2][slot2] = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the bond's elastic energy and its normal force's virial
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::tally_energy_and_virial(int a, int b, int type, double length,
+                                              const double *axis, const double *hist,
+                                              double normal_on_b)
+{
+  double *radius = atom->radius;
+  const BondSprings springs(youngs[type],poisson[type],radius_multiplier[type],
+                            radius[a],radius[b],hist[LENGTH0]);
+  const double ebond = spring_energy(springs,length - hist[LENGTH0],hist,bending_factor);
+  const double fbond = normal_on_b/length;
+  ev_tally(a,b,atom->nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
 }
 
 /* ----------------------------------------------------------------------
@@ -563,7 +653,7 @@ double BondGranBrittle::elastic_energy() const
     const double d[3] = {x[i2][0]-x[i1][0], x[i2][1]-x[i1][1], x[i2][2]-x[i1][2]};
     const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
                         radius[i1],radius[i2],hist[LENGTH0]);
-    const double stretch = sqrt(dot3(d,d)) - hist[LENGTH0];
+    const double stretch = sqrt(MathExtra::dot3(d,d)) - hist[LENGTH0];
     // half to each end this processor owns, so a bond across processors counts once
     energy += 0.5*spring_energy(k,stretch,hist,bending_factor)*((i1 < nlocal) + (i2 < nlocal));
   }

@@ -60,6 +60,9 @@ class BondGranBrittle : public Bond {
   // elastic energy of this processor's share of the intact bonds, now
   double elastic_energy() const;
 
+  // constant terms of one bond (springs, dashpots, strength factors)
+  struct BondTerms;
+
  private:
   // per bond type
   double *youngs, *poisson, *cohesion, *tan_friction, *radius_multiplier, *damping;
@@ -74,7 +77,6 @@ class BondGranBrittle : public Bond {
 
   // constant terms of each entry of the neighbor's bond list, valid while
   // that list is (terms_build: neighbor build they belong to, -1 = none)
-  struct BondTerms;
   std::vector<BondTerms> terms;
   std::vector<char> terms_ready;
   bigint terms_build;
@@ -83,6 +85,10 @@ class BondGranBrittle : public Bond {
   void allocate();
   void check_time_step();
   int partner_slot(int i, int partner_tag) const;
+  double *current_copy(int n, int a, double length, int &slot2, double *&twin);
+  void break_bond(double *hist, int i1, int slot1, int i2, int slot2, double *twin) const;
+  void tally_energy_and_virial(int a, int b, int type, double length, const double *axis,
+                               const double *hist, double normal_on_b);
 };
 
 }

@@ -6,7 +6,7 @@
 #include <string.h>
 #include "compute_bond_broken.h"
 #include "bond_gran_brittle.h"
-#include "bond_gran_exclusion.h"
+#include "bond_gran_history.h"
 #include "atom.h"
 #include "error.h"
 #include "force.h"

@@ -3,11 +3,11 @@
 ``failcast-bench engine`` compresses a dense bonded cylinder of about 5000
 particles and reports the cost per particle-step on one core before and
 after the stress peak, from LIGGGHTS' own loop timers, with the engine's
-build time.  It runs the same sample side by side at the previous settings
-(time step 0.5 x critical, a rebuild on the step after every break) and at
-the study's, and with ``--baseline BINARY`` (repeatable) first on other
-engine builds at the previous settings, so every speed-up is a ratio
-measured in one invocation.
+build time.  It runs the same sample side by side at cautious settings
+(time step 0.5 x critical, a rebuild on the step after every break), with
+one change at a time up to the study's, and with ``--baseline BINARY``
+(repeatable) first on other engine builds at the cautious settings, so
+every speed-up is a ratio measured in one invocation.
 
 ``failcast-bench stability`` sweeps the time step of a small test rock up to
 and past the engine's guard (lifted where needed with ``dt_safety``), then
@@ -82,11 +82,12 @@ def cost_per_particle_step(segments: list[dict]) -> float:
     return 1e6 * core_seconds / particle_steps
 
 
-# the settings before the run-time work, then one change at a time
-PREVIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1)
+# a time step well inside the stable range and a neighbor rebuild on the
+# step after every break, then one change at a time up to the study's settings
+CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1)
 SETTINGS_STEPS = [
-    ("previous settings (dt 0.5 x critical, contact_delay 1)", PREVIOUS_SETTINGS),
-    ("time step 0.7 x critical", dataclasses.replace(PREVIOUS_SETTINGS, dt_fraction=0.7)),
+    ("cautious settings (dt 0.5 x critical, contact_delay 1)", CAUTIOUS_SETTINGS),
+    ("time step 0.7 x critical", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7)),
     ("study settings (also contact_delay 10)", Loading()),
 ]
 
@@ -112,7 +113,7 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
 
 
 def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
-    variants = [(f"baseline {binary}, previous settings", PREVIOUS_SETTINGS, binary)
+    variants = [(f"baseline {binary}, cautious settings", CAUTIOUS_SETTINGS, binary)
                 for binary in baselines]
     variants += [(f"this engine, {name}", loading, None) for name, loading in SETTINGS_STEPS]
     runs = {}
@@ -161,7 +162,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
-                        help="another engine binary to run first, at the previous settings")
+                        help="another engine binary to run first, at the cautious settings")
     args = parser.parse_args(argv)
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":

@@ -110,7 +110,7 @@ SOURCE_PATCHES = [
     SourcePatch(
         "src/neigh_gran.cpp",
         '#include "neighbor.h"',
-        '#include "neighbor.h"\n#include "bond_gran_exclusion.h"',
+        '#include "neighbor.h"\n#include "bond_gran_history.h"',
         "declares bondgran_intact_bond",
     ),
 ]

@@ -152,8 +152,8 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "contact_E": micro.E_b, "contact_nu": micro.nu_b,
         "restitution": loading.restitution, "friction": loading.friction,
         "bending_factor": loading.bending_factor, "dt_safety": loading.dt_safety,
-        # at its default the keyword is left out, so the deck also runs on an
-        # engine that predates it (the engine benchmark's baseline)
+        # a keyword at the engine's default is left out: a deck that needs no
+        # keyword also runs on a build without it (the engine benchmark's baselines)
         "bond_options": "" if loading.contact_delay == 1 else f"contact_delay {loading.contact_delay}",
         "platen_kn": platen_kn, "platen_kt": platen_kn / (2 * (1 + micro.nu_b)),
         "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,

@@ -7,8 +7,8 @@
    lists use to leave intactly bonded pairs out of the contact model.
 ------------------------------------------------------------------------- */
 
-#ifndef LMP_BOND_GRAN_EXCLUSION_H
-#define LMP_BOND_GRAN_EXCLUSION_H
+#ifndef LMP_BOND_GRAN_HISTORY_H
+#define LMP_BOND_GRAN_HISTORY_H
 
 #include "atom.h"
 
