@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import math
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from failcast import packing
+from failcast.datafile import BondedSpheres, write_data_file
 from failcast.engine import EngineError, run_deck
 from failcast.simulation import run_compression
 from lammps_io import read_dump_frames, read_thermo
@@ -14,13 +19,14 @@ from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 pytestmark = pytest.mark.engine
 
 CLUSTER_SETUP = """\
-atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom 24
+atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom {bonds_per_atom}
 atom_modify map array
 boundary f f f
 newton off
 communicate single vel yes
 units si
 hard_particles yes
+processors 1 1 *
 read_data cluster.data
 neighbor 0.0001 bin
 neigh_modify delay 0
@@ -52,15 +58,15 @@ def write_cluster(folder, seed=5):
     return packed, bonds
 
 
-def cluster_deck(cohesion, thermo_every, body):
-    return CLUSTER_SETUP.format(cohesion=cohesion) + RUN_SETTINGS.format(
-        thermo_every=thermo_every) + body
+def cluster_deck(cohesion, thermo_every, body, bonds_per_atom=24):
+    return CLUSTER_SETUP.format(cohesion=cohesion, bonds_per_atom=bonds_per_atom) + \
+        RUN_SETTINGS.format(thermo_every=thermo_every) + body
 
 
-def critical_step(folder):
+def critical_step(folder, bonds_per_atom=24):
     """The engine's critical time step for the cluster (from a run 0)."""
     deck = folder / "in.critical"
-    deck.write_text(cluster_deck(1e12, 1, "timestep 1e-15\nrun 0\n"))
+    deck.write_text(cluster_deck(1e12, 1, "timestep 1e-15\nrun 0\n", bonds_per_atom))
     return float(read_thermo(run_deck(deck))["bb[4]"].iloc[-1])
 
 
@@ -112,7 +118,7 @@ run 2000
 """))
     straight_thermo = read_thermo(run_deck(straight))
     resumed = tmp_path / "in.resumed"
-    resumed.write_text(CLUSTER_SETUP.format(cohesion=3.0e6).replace(
+    resumed.write_text(CLUSTER_SETUP.format(cohesion=3.0e6, bonds_per_atom=24).replace(
         "read_data cluster.data", "read_restart half.restart").replace(
         "bond_style gran/brittle\nbond_coeff 1 5.0e9 0.25 3000000.0 1.0\n", "")
         + RUN_SETTINGS.format(thermo_every=100) + f"""\
@@ -160,9 +166,12 @@ def test_cylinder_compression_has_linear_start_peak_and_breaking_burst(compresse
     assert (table.particles == summary["particles"]).all()
 
 
-def test_two_mpi_ranks_agree_with_one(compressed_cylinder, tmp_path):
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_mpi_ranks_agree_with_one_up_to_the_peak(compressed_cylinder, tmp_path, ranks):
+    # the deck splits the sample along its axis (processors 1 1 *): on 3 ranks
+    # both boundaries lie off the mid-plane, where particles move axially
     serial = compressed_cylinder.checkpoints
-    parallel = run_compression(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, ranks=2,
+    parallel = run_compression(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, ranks=ranks,
                                timeout=600).checkpoints
     peak = int(serial.stress.idxmax())
     # the elastic part and the peak agree within 1 %, step by step
@@ -172,3 +181,141 @@ def test_two_mpi_ranks_agree_with_one(compressed_cylinder, tmp_path):
     assert parallel.stress.max() == pytest.approx(serial.stress.max(), rel=0.01)
     at_peak = serial.broken_bonds[peak]
     assert parallel.broken_bonds[peak] == pytest.approx(at_peak, rel=0.01, abs=1)
+
+
+STATE_DUMP = """\
+dump state all custom {every} state.dump id x y z vx vy vz fx fy fz tqx tqy tqz
+dump_modify state sort id format "%d{formats}"
+""".format(every="{every}", formats=" %.16e" * 12)
+
+
+def run_on_ranks(folder, deck_text, ranks):
+    """Run the deck in its own subfolder on ``ranks`` ranks: its state dump and thermo."""
+    run = folder / f"ranks{ranks}"
+    run.mkdir()
+    for data in folder.glob("*.data"):
+        (run / data.name).write_bytes(data.read_bytes())
+    deck = run / "in.deck"
+    deck.write_text(deck_text)
+    thermo = read_thermo(run_deck(deck, ranks=ranks, timeout=600))
+    return read_dump_frames(run / "state.dump"), thermo
+
+
+def largest_difference(serial, parallel):
+    """Over every dumped frame, the largest difference of the positions,
+    velocities, forces and torques, each relative to that quantity's largest
+    magnitude in the frame."""
+    assert sorted(serial) == sorted(parallel)
+    largest = 0.0
+    for step, frame in serial.items():
+        for columns in (["x", "y", "z"], ["vx", "vy", "vz"], ["fx", "fy", "fz"],
+                        ["tqx", "tqy", "tqz"]):
+            values = frame[columns].to_numpy()
+            scale = np.abs(values).max()
+            if scale > 0.0:
+                difference = np.abs(values - parallel[step][columns].to_numpy()).max()
+                largest = max(largest, difference / scale)
+    return largest
+
+
+def rank_of(z, box, ranks):
+    """Index of the sub-domain holding height z when the box is cut into ``ranks`` slabs."""
+    lo, hi = box
+    return np.clip(np.floor((z - lo) / (hi - lo) * ranks), 0, ranks - 1).astype(int)
+
+
+def test_three_ranks_match_one_under_shear_with_particles_crossing_both_boundaries(tmp_path,
+                                                                                 liggghts):
+    """A sheared cluster on 1 and 3 ranks (the sub-domains are slabs along
+    z): forces, torques and the bonds' stored energy, which holds every
+    shear force, twisting and bending moment, agree to round-off step by step."""
+    packed, _ = write_cluster(tmp_path)
+    dt = 0.5 * critical_step(tmp_path)
+    steps, every = 600, 20
+    # simple shear, the rim 3 m/s along z against the axis, on a drift that
+    # carries every particle half a millimetre up in the run
+    shear_rate = 3.0 / packed.cylinder_radius
+    drift = 0.5e-3 / (steps * dt)
+    body = f"""\
+timestep {dt!r}
+run 0
+variable shear_vz atom {drift!r}+{shear_rate!r}*x
+velocity all set 0 0 v_shear_vz
+thermo_modify format float %.16e
+{STATE_DUMP.format(every=every)}
+run {steps}
+"""
+    deck = cluster_deck(1e12, every, body)
+    serial, serial_thermo = run_on_ranks(tmp_path, deck, 1)
+    parallel, parallel_thermo = run_on_ranks(tmp_path, deck, 3)
+
+    box = (-packing.BOX_HEIGHT_MARGIN * packed.height, (1 + packing.BOX_HEIGHT_MARGIN) * packed.height)
+    before = rank_of(serial[min(serial)]["z"].to_numpy(), box, 3)
+    after = rank_of(serial[max(serial)]["z"].to_numpy(), box, 3)
+    crossings = {frozenset(pair) for pair in zip(before, after) if pair[0] != pair[1]}
+    assert {frozenset((0, 1)), frozenset((1, 2))} <= crossings
+    assert serial_thermo["bb[5]"].iloc[-1] > 0.0  # the shear loads the bonds
+    assert largest_difference(serial, parallel) < 1e-9  # 2.3e-11 measured
+    np.testing.assert_allclose(parallel_thermo["bb[5]"], serial_thermo["bb[5]"], rtol=1e-9)
+
+
+def fibonacci_sphere(count, radius):
+    """``count`` points spread evenly over a sphere of the given radius."""
+    index = np.arange(count) + 0.5
+    polar = np.arccos(1 - 2 * index / count)
+    azimuth = math.pi * (1 + 5**0.5) * index
+    return radius * np.column_stack([np.cos(azimuth) * np.sin(polar),
+                                     np.sin(azimuth) * np.sin(polar), np.cos(polar)])
+
+
+def test_an_atom_with_80_bonds_migrates_between_ranks_intact(tmp_path, liggghts):
+    """A 1 mm sphere bonded to 80 touching 0.15 mm spheres flies along z
+    through both boundaries of three slab sub-domains: its record (80 bonds,
+    their histories and its 80 special neighbours) exceeds the room LIGGGHTS
+    keeps for one atom by default.  The run must equal the serial one."""
+    centre_radius, satellite_radius, satellites = 1.0e-3, 0.15e-3, 80
+    start = np.array([0.0, 0.0, -2.0e-3])
+    positions = np.vstack([start, start + fibonacci_sphere(satellites,
+                                                           centre_radius + satellite_radius)])
+    radii = np.array([centre_radius] + [satellite_radius] * satellites)
+    bonds = np.array([[0, n] for n in range(1, satellites + 1)])
+    box = ((-3.0e-3, 3.0e-3), (-3.0e-3, 3.0e-3), (-3.5e-3, 3.5e-3))
+    write_data_file(tmp_path / "cluster.data", BondedSpheres(positions, radii, 2500.0, bonds, box))
+    dt = 0.5 * critical_step(tmp_path, bonds_per_atom=satellites)
+    steps = 2000
+    speed = 4.0e-3 / (steps * dt)  # the centre ends at z = +2 mm
+    body = f"""\
+timestep {dt!r}
+run 0
+displace_atoms all random 1e-7 1e-7 1e-7 15485863
+velocity all set 0 0 {speed!r}
+thermo_modify format float %.16e
+{STATE_DUMP.format(every=500)}
+run {steps}
+"""
+    deck = cluster_deck(1e12, 500, body, bonds_per_atom=satellites)
+    serial, serial_thermo = run_on_ranks(tmp_path, deck, 1)
+    parallel, parallel_thermo = run_on_ranks(tmp_path, deck, 3)
+    first, last = serial[min(serial)], serial[max(serial)]
+    assert rank_of(np.array([first.loc[1, "z"], last.loc[1, "z"]]), box[2], 3).tolist() == [0, 2]
+    assert (parallel_thermo["bb[1]"] == 0).all()  # no bond broke, none was lost
+    assert serial_thermo["bb[5]"].iloc[-1] > 0.0  # the bonds carry loads and histories
+    # 2000 steps of vibrating bonds carry the round-off of the ranks' other
+    # summation order further than the shear test's 600 (1.0e-9 measured)
+    assert largest_difference(serial, parallel) < 1e-8
+    np.testing.assert_allclose(parallel_thermo["bb[5]"], serial_thermo["bb[5]"], rtol=1e-9)
+
+
+@pytest.mark.skipif(not os.environ.get("FAILCAST_BASELINE_ENGINE"),
+                    reason="needs FAILCAST_BASELINE_ENGINE: a build from before the history store")
+def test_a_restart_file_of_the_older_layout_is_refused_by_name(tmp_path, liggghts):
+    write_cluster(tmp_path)
+    older = Path(os.environ["FAILCAST_BASELINE_ENGINE"])
+    deck = tmp_path / "in.write"
+    deck.write_text(cluster_deck(1e12, 1, "timestep 1e-9\nrun 10\nwrite_restart old.restart\n"))
+    run_deck(deck, binary=older)
+    resumed = tmp_path / "in.read"
+    resumed.write_text("atom_modify map array\nnewton off\ncommunicate single vel yes\n"
+                       "units si\nhard_particles yes\nread_restart old.restart\n")
+    with pytest.raises(EngineError, match="older BONDGRAN"):
+        run_deck(resumed)

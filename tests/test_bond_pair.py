@@ -22,23 +22,28 @@ pytestmark = pytest.mark.engine
 
 @dataclass
 class Bond:
+    """Two bonded spheres on the x axis, ``gap`` apart (negative: overlapping)."""
+
     E: float = 1.0e9
     nu: float = 0.25
     cohesion: float = 1.0e12  # effectively unbreakable unless a test lowers it
     tan_phi: float = 1.0
     r1: float = 1.0e-3
     r2: float = 0.6e-3
+    gap: float = 0.0
     bending_factor: float = 0.5
     density: float = 2500.0
     friction: float = 0.5
+    bond_radius: str = "half_length"
 
     @property
     def L0(self):
-        return self.r1 + self.r2
+        return self.r1 + self.r2 + self.gap
 
     @property
     def R(self):
-        return 0.5 * (self.r1 + self.r2)
+        # ESyS-Particle: half the bond's initial length; the named option: the mean radius
+        return 0.5 * self.L0 if self.bond_radius == "half_length" else 0.5 * (self.r1 + self.r2)
 
     @property
     def A(self):
@@ -47,6 +52,10 @@ class Bond:
     @property
     def I(self):
         return math.pi * self.R**4 / 4
+
+    @property
+    def J(self):
+        return 2 * self.I
 
     @property
     def G(self):
@@ -62,16 +71,23 @@ class Bond:
 
     @property
     def k_t(self):
-        return self.G * 2 * self.I / self.L0
+        return self.G * self.J / self.L0
 
     @property
     def k_b(self):
         return self.E * self.I / self.L0
 
     @property
+    def masses(self):
+        return [4 / 3 * math.pi * r**3 * self.density for r in (self.r1, self.r2)]
+
+    @property
+    def inertias(self):
+        return [0.4 * m * r**2 for m, r in zip(self.masses, (self.r1, self.r2))]
+
+    @property
     def critical_step(self):
-        m = [4 / 3 * math.pi * r**3 * self.density for r in (self.r1, self.r2)]
-        return min(math.sqrt(mass / self.k_n) for mass in m)
+        return min(math.sqrt(mass / self.k_n) for mass in self.masses)
 
 
 @dataclass
@@ -82,7 +98,10 @@ class PairDeck:
     loading: list[str] = field(default_factory=list)
     dt_fraction: float = 0.01
     style_options: str = ""  # extra bond_style keywords
-    overlap: float = 0.0  # the spheres' overlap when bonded (rest length r1 + r2 - overlap)
+    bond_options: str = ""  # extra bond_coeff keywords
+    contact_model: str = "hooke/cylinder"  # of the broken pair
+    thermo_columns: list[str] = field(default_factory=list)  # besides the bond counts
+    computes: list[str] = field(default_factory=list)
 
     @property
     def dt(self):
@@ -97,22 +116,26 @@ class PairDeck:
             "newton off",
             "communicate single vel yes",
             "units si",
+            "hard_particles yes",
             "read_data pair.data",
             "neighbor 0.0005 bin",
             "neigh_modify delay 0",
-            "pair_style gran model hertz tangential history",
+            f"pair_style gran model {self.contact_model} tangential history",
             "pair_coeff * *",
-            "fix m1 all property/global youngsModulus peratomtype 1.0e9",
-            "fix m2 all property/global poissonsRatio peratomtype 0.25",
+            f"fix m1 all property/global youngsModulus peratomtype {b.E}",
+            f"fix m2 all property/global poissonsRatio peratomtype {b.nu}",
             "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
             f"fix m4 all property/global coefficientFriction peratomtypepair 1 {b.friction}",
-            f"bond_style gran/brittle bending_factor {b.bending_factor} {self.style_options}",
-            f"bond_coeff 1 {b.E} {b.nu} {b.cohesion} {b.tan_phi}",
+            f"bond_style gran/brittle bending_factor {b.bending_factor} bond_radius {b.bond_radius} "
+            f"{self.style_options}",
+            f"bond_coeff 1 {b.E} {b.nu} {b.cohesion} {b.tan_phi} {self.bond_options}",
             f"timestep {self.dt!r}",
             "group one id 1",
             "group two id 2",
             "compute bb all bond/broken",
-            "thermo_style custom step c_bb[1] c_bb[3] c_bb[4]",
+            *self.computes,
+            "thermo_style custom step c_bb[1] c_bb[3] c_bb[4] " + " ".join(self.thermo_columns),
+            "thermo_modify format float %.16e",
             "thermo 1",
             "dump forces all custom 1 forces.dump id x y z fx fy fz tqx tqy tqz",
             "dump_modify forces sort id format '%d" + " %.16e" * 9 + "'",
@@ -123,7 +146,7 @@ class PairDeck:
     def run(self, folder):
         b = self.bond
         spheres = BondedSpheres(
-            positions=np.array([[0.0, 0.0, 0.0], [b.L0 - self.overlap, 0.0, 0.0]]),
+            positions=np.array([[0.0, 0.0, 0.0], [b.L0, 0.0, 0.0]]),
             radii=np.array([b.r1, b.r2]), density=b.density, bonds=np.array([[0, 1]]),
             box=((-0.01, 0.01), (-0.01, 0.01), (-0.01, 0.01)))
         write_data_file(folder / "pair.data", spheres)
@@ -157,10 +180,33 @@ def test_axial_stiffness_under_tension(tmp_path, liggghts):
     assert np.abs(frame[["fy", "fz", "tqx", "tqy", "tqz"]].to_numpy()).max() == 0.0
 
 
-def test_shear_stiffness_and_lever_arm_torques(tmp_path, liggghts):
-    bond = Bond()
+@pytest.mark.parametrize("bond_radius", ["half_length", "mean_radius"])
+def test_a_gapped_bond_takes_its_radius_from_the_chosen_convention(tmp_path, liggghts,
+                                                                    bond_radius):
+    # R = L0/2 (ESyS-Particle) is larger than the mean radius across a gap
+    bond = Bond(gap=0.3e-3, bond_radius=bond_radius)
+    stretch = 1.0e-7
+    frames, _ = PairDeck(bond, [f"displace_atoms two move {stretch} 0 0", "run 1"]).run(tmp_path)
+    expected_radius = {"half_length": 0.95e-3, "mean_radius": 0.8e-3}[bond_radius]
+    k_n = bond.E * math.pi * expected_radius**2 / 1.9e-3
+    assert last(frames).loc[2, "fx"] == pytest.approx(-k_n * stretch, rel=1e-6)
+
+
+def lever_arms(bond, option):
+    """Where the shear force acts, from each centre: (particle 1, particle 2)."""
+    if option == "proportional":  # ESyS-Particle: the centre distance split by the radii
+        return tuple(r * bond.L0 / (bond.r1 + bond.r2) for r in (bond.r1, bond.r2))
+    if option == "radius":
+        return bond.r1, bond.r2
+    return 0.5 * bond.L0, 0.5 * bond.L0  # midpoint
+
+
+@pytest.mark.parametrize("gap", [0.0, 0.3e-3])
+@pytest.mark.parametrize("option", ["proportional", "radius", "midpoint"])
+def test_shear_stiffness_and_lever_arm_torques(tmp_path, liggghts, gap, option):
+    bond = Bond(gap=gap)
     steps, slip = 200, 2.0e-8
-    deck = PairDeck(bond)
+    deck = PairDeck(bond, style_options=f"lever_arm {option}")
     speed = slip / (steps * deck.dt)
     deck.loading = [f"velocity two set 0 {speed!r} 0", f"run {steps}"]
     frames, _ = deck.run(tmp_path)
@@ -168,10 +214,45 @@ def test_shear_stiffness_and_lever_arm_torques(tmp_path, liggghts):
     shear_force = bond.k_s * slip
     assert frame.loc[2, "fy"] == pytest.approx(-shear_force, rel=1e-3)
     assert frame.loc[1, "fy"] == pytest.approx(shear_force, rel=1e-3)
-    # the shear force acts at each particle's surface (ESyS convention)
-    # (b is dragged back along -y at its left surface, a forward along +y at its right one)
-    assert frame.loc[2, "tqz"] == pytest.approx(bond.r2 * shear_force, rel=1e-3)
-    assert frame.loc[1, "tqz"] == pytest.approx(bond.r1 * shear_force, rel=1e-3)
+    # b is dragged back along -y where the force acts on it, a forward along +y
+    arm1, arm2 = lever_arms(bond, option)
+    assert frame.loc[2, "tqz"] == pytest.approx(arm2 * shear_force, rel=1e-3)
+    assert frame.loc[1, "tqz"] == pytest.approx(arm1 * shear_force, rel=1e-3)
+    # torque about the origin: the arms balance the shear force's couple
+    # when they add up to the centre distance
+    couple = bond.L0 * frame.loc[2, "fy"]
+    total = couple + frame.loc[1, "tqz"] + frame.loc[2, "tqz"]
+    if option == "radius" and gap > 0:
+        assert total == pytest.approx(-gap * shear_force, rel=1e-3)  # arms short of L0 by g
+    else:
+        assert abs(total) < 1e-9 * abs(couple)
+
+
+@pytest.mark.parametrize("option,gap,objective", [
+    ("proportional", 0.0, True), ("proportional", 0.3e-3, True), ("midpoint", 0.3e-3, True),
+    ("radius", 0.0, True), ("radius", 0.3e-3, False)])
+def test_a_rigid_rotation_of_the_pair_makes_no_force_and_no_torque(tmp_path, liggghts, option,
+                                                                   gap, objective):
+    """fix move turns both spheres as one body (positions, velocities and
+    spins), half a radian about an axis oblique to the bond."""
+    bond = Bond(gap=gap)
+    deck = PairDeck(bond, style_options=f"lever_arm {option}")
+    steps, angle = 500, 0.5
+    period = 2 * math.pi * steps * deck.dt / angle
+    axis = [float(c) for c in np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])]
+    deck.loading = [f"fix turn all move rotate {bond.L0 / 2!r} 0 0 {axis[0]!r} {axis[1]!r} "
+                    f"{axis[2]!r} {period!r}", f"run {steps}"]
+    frames, _ = deck.run(tmp_path)
+    largest = max(np.abs(frame[["fx", "fy", "fz", "tqx", "tqy", "tqz"]].to_numpy()).max()
+                  for frame in frames.values())
+    # a gap bridged by the particles' own radii slips by the gap times the
+    # rotation across the bond: the shear force the radius arm makes, k_s g theta
+    spurious = bond.k_s * 0.3e-3 * angle * math.sqrt(1 - axis[0]**2)
+    if objective:
+        assert largest < 1e-9 * spurious
+    else:
+        shear = np.linalg.norm(last(frames).loc[2, ["fx", "fy", "fz"]].to_numpy().astype(float))
+        assert shear == pytest.approx(spurious, rel=0.02)
 
 
 def test_twisting_stiffness(tmp_path, liggghts):
@@ -204,6 +285,39 @@ def test_bending_stiffness(tmp_path, liggghts, bending_factor):
 def first_broken_step(thermo):
     broken = thermo[thermo["bb[1]"] >= 1]
     return int(broken["Step"].iloc[0]) if len(broken) else None
+
+
+def test_breaks_in_pure_twisting_at_the_criterion_moment(tmp_path, liggghts):
+    # tau = |M_t| R/J alone reaches c_b: M_tc = c_b J/R
+    bond = Bond(cohesion=2.0e6, tan_phi=0.7)
+    deck = PairDeck(bond)
+    critical_angle = bond.cohesion * bond.J / bond.R / bond.k_t
+    per_step = critical_angle / 120.5  # the criterion is crossed inside step 121
+    deck.loading = [f"set atom 2 omegax {per_step / deck.dt!r}", "run 200"]
+    frames, thermo = deck.run(tmp_path)
+    assert first_broken_step(thermo) == 121
+    assert frames[120].loc[2, "tqx"] == pytest.approx(-bond.k_t * 120 * per_step, rel=1e-6)
+    assert all((frames[step][["tqx", "tqy", "tqz"]].to_numpy() == 0.0).all()
+               for step in range(121, 201))
+
+
+@pytest.mark.parametrize("bending_factor", [0.5, 1.0])
+def test_breaks_in_pure_bending_at_the_criterion_moment(tmp_path, liggghts, bending_factor):
+    # sigma = |M_b| R/I alone reaches the tensile cut-off c_b/tan_phi_b (and
+    # with it tau = 0 >= c_b - sigma tan_phi_b): M_bc = c_b I/(R tan_phi_b),
+    # of the moment the bond applies
+    bond = Bond(r1=0.8e-3, r2=0.8e-3, cohesion=2.0e6, tan_phi=0.7, bending_factor=bending_factor)
+    deck = PairDeck(bond)
+    critical_moment = bond.cohesion * bond.I / (bond.R * bond.tan_phi)
+    critical_angle = critical_moment / (bending_factor * bond.k_b)
+    per_step = critical_angle / 120.5
+    spin = 0.5 * per_step / deck.dt  # opposite spins: relative rotation without slip
+    deck.loading = [f"set atom 1 omegaz {-spin!r}", f"set atom 2 omegaz {spin!r}", "run 200"]
+    frames, thermo = deck.run(tmp_path)
+    assert first_broken_step(thermo) == 121
+    assert frames[120].loc[2, "tqz"] == pytest.approx(
+        -bending_factor * bond.k_b * 120 * per_step, rel=1e-6)
+    assert (frames[121][["fx", "fy", "fz", "tqx", "tqy", "tqz"]].to_numpy() == 0.0).all()
 
 
 def test_breaks_in_pure_tension_at_the_cutoff(tmp_path, liggghts):
@@ -240,9 +354,10 @@ def test_breaks_in_shear_by_mohr_coulomb(tmp_path, liggghts, pre_stretch_ratio):
     assert frames[121].loc[2, "fy"] == 0.0 or pre_stretch_ratio < 0  # compressed: contact
 
 
-def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts):
+@pytest.mark.parametrize("contact_model", ["hooke/cylinder", "hertz"])
+def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts, contact_model):
     bond = Bond(cohesion=2.0e6, tan_phi=1.0, friction=0.5)
-    deck = PairDeck(bond)
+    deck = PairDeck(bond, contact_model=contact_model)
     critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
     overlap = 2.0e-6
     slide = 1.0e-5 / (200 * deck.dt)
@@ -250,8 +365,7 @@ def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts):
         f"displace_atoms two move {2 * critical_stretch!r} 0 0", "run 1",    # break in tension
         f"displace_atoms two move {3 * critical_stretch!r} 0 0", "run 1",    # pulled apart
         f"displace_atoms two move {-5 * critical_stretch - overlap!r} 0 0",  # pushed to overlap
-        f"velocity two set 0 {slide!r} 0", "fix slide two nve/sphere", "fix hold two setforce 0 0 0",
-        "run 400",
+        f"fix slide two move linear 0 {slide!r} 0", "run 400",  # sliding without rolling
     ]
     frames, thermo = deck.run(tmp_path)
     assert thermo["bb[1]"].iloc[-1] == 1
@@ -268,14 +382,41 @@ def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts):
     assert tangential == pytest.approx(bond.friction * abs(normal), rel=1e-3)
 
 
+def test_a_broken_pair_touches_by_esys_particles_linear_contact(tmp_path, liggghts):
+    """k_n = pi E (r_i+r_j)/4 and k_t = pi G (r_i+r_j)/4: the stiffness of a
+    cylinder of diameter and length r_i + r_j (ESyS-Particle's frictional
+    interaction, scaled from E and nu)."""
+    bond = Bond(cohesion=2.0e6, tan_phi=1.0, friction=0.5)
+    deck = PairDeck(bond)
+    critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
+    overlap, steps, slide = 2.0e-6, 50, 1.0e-7
+    deck.loading = [
+        f"displace_atoms two move {2 * critical_stretch!r} 0 0", "run 1",  # break in tension
+        f"displace_atoms two move {-2 * critical_stretch - overlap!r} 0 0", "run 1",  # overlap, at rest
+        f"velocity two set 0 {slide / (steps * deck.dt)!r} 0", f"run {steps}",  # tangential slip
+        "velocity two set 0 0 0", "run 1",  # at rest: no damping
+    ]
+    frames, thermo = deck.run(tmp_path)
+    assert thermo["bb[1]"].iloc[-1] == 1
+    k_n = math.pi * bond.E * (bond.r1 + bond.r2) / 4
+    k_t = math.pi * bond.G * (bond.r1 + bond.r2) / 4
+    at_rest = frames[2]
+    assert at_rest.loc[2, "fx"] == pytest.approx(k_n * overlap, rel=1e-6)
+    assert (at_rest.loc[2, ["fy", "fz"]].to_numpy() == 0.0).all()
+    slid = last(frames)
+    assert slid.loc[2, "fx"] == pytest.approx(k_n * overlap, rel=1e-6)
+    assert abs(k_t * slide) < bond.friction * k_n * overlap  # below the Coulomb limit
+    assert slid.loc[2, "fy"] == pytest.approx(-k_t * slide, rel=1e-6)
+
+
 @pytest.mark.parametrize("contact_delay", [1, 5])
 def test_a_broken_pair_meets_by_contact_after_the_contact_delay(tmp_path, liggghts, contact_delay):
     # bonded while overlapping, then stretched past the tensile strength by
     # less than the overlap: the bond breaks with the spheres still pressed together
-    bond = Bond(cohesion=2.0e6, tan_phi=1.0)
-    critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
-    deck = PairDeck(bond, style_options=f"contact_delay {contact_delay}",
-                    overlap=4 * critical_stretch)
+    touching = Bond(cohesion=2.0e6, tan_phi=1.0)
+    critical_stretch = touching.cohesion / touching.tan_phi * touching.A / touching.k_n
+    bond = Bond(cohesion=2.0e6, tan_phi=1.0, gap=-4 * critical_stretch)
+    deck = PairDeck(bond, style_options=f"contact_delay {contact_delay}")
     deck.loading = [f"displace_atoms two move {2 * critical_stretch!r} 0 0", "run 8"]
     frames, thermo = deck.run(tmp_path)
     assert thermo["bb[1]"].iloc[-1] == 1  # broke in the run's set-up, at step 0
@@ -307,3 +448,70 @@ def test_compute_reports_the_critical_time_step(tmp_path, liggghts):
                   for m, r in zip(masses, (bond.r1, bond.r2))]
     expected = min(min(math.sqrt(m / bond.k_n) for m in masses), min(rotational))
     assert thermo["bb[4]"].iloc[-1] == pytest.approx(expected, rel=1e-4)
+
+
+def test_the_pressure_holds_the_shear_forces_virial(tmp_path, liggghts):
+    # the bond's only force is the shear force on b, F_y = -k_s slip, at
+    # separation (L0, 0, 0): the virial's xy term is L0 F_y over the box volume
+    bond = Bond()
+    steps, slip = 200, 2.0e-8
+    deck = PairDeck(bond, computes=["compute p all pressure thermo_temp virial"],
+                    thermo_columns=["c_p[1]", "c_p[4]"])
+    deck.loading = [f"velocity two set 0 {slip / (steps * deck.dt)!r} 0", f"run {steps}"]
+    frames, thermo = deck.run(tmp_path)
+    volume = 0.02**3
+    shear_force = last(frames).loc[2, "fy"]
+    assert shear_force == pytest.approx(-bond.k_s * slip, rel=1e-3)
+    assert thermo["p[4]"].iloc[-1] == pytest.approx(bond.L0 * shear_force / volume, rel=1e-9)
+    assert abs(thermo["p[1]"].iloc[-1]) < 1e-9 * abs(thermo["p[4]"].iloc[-1])
+
+
+def successive_peaks(signal):
+    """Values and positions of the local maxima of a sampled oscillation."""
+    inner = signal[1:-1]
+    at = np.flatnonzero((inner > signal[:-2]) & (inner >= signal[2:]) & (inner > 0)) + 1
+    return signal[at], at
+
+
+@pytest.mark.parametrize("mode", ["normal", "slip", "twisting", "bending"])
+def test_bond_damping_is_a_fraction_of_critical_for_each_mode(tmp_path, liggghts, mode):
+    """Two free equal spheres set vibrating in one mode of their relative
+    motion: the decay per cycle and the period are those of a damped
+    oscillator with the mode's stiffness and inertia, worked out on paper
+    for two spheres of mass m and moment of inertia I = 0.4 m r^2 touching
+    (the lever arms are r):
+      normal    k_n / (m/2)
+      slip      k_s (1/m + 1/m + r^2/I + r^2/I) = 7 k_s/m
+                (the shear-force points move by translation and rotation)
+      twisting  k_t / (I/2)
+      bending   bending_factor k_b / (I/2)"""
+    beta = 0.05
+    bond = Bond(r1=0.8e-3, r2=0.8e-3)
+    m, inertia = bond.masses[0], bond.inertias[0]
+    stiffness_over_inertia = {"normal": bond.k_n / (m / 2), "slip": 7 * bond.k_s / m,
+                              "twisting": bond.k_t / (inertia / 2),
+                              "bending": bond.bending_factor * bond.k_b / (inertia / 2)}[mode]
+    natural = math.sqrt(stiffness_over_inertia)
+    period = 2 * math.pi / (natural * math.sqrt(1 - beta**2))
+    deck = PairDeck(bond, bond_options=f"damping {beta}")
+    deck.dt_fraction = period / 400 / bond.critical_step
+    cycles = 6
+    v, w = 1.0e-4, 0.1
+    # the slip mode with no net angular momentum: spins that balance the
+    # particles' opposite sideways motion, m v L0 + 2 I omega = 0
+    balancing_spin = -m * v * bond.L0 / (2 * inertia)
+    start = {"normal": [f"velocity one set {-v} 0 0", f"velocity two set {v} 0 0"],
+             "slip": [f"velocity one set 0 {-v} 0", f"velocity two set 0 {v} 0",
+                      f"set atom 1 omegaz {balancing_spin!r}", f"set atom 2 omegaz {balancing_spin!r}"],
+             "twisting": [f"set atom 1 omegax {-w}", f"set atom 2 omegax {w}"],
+             "bending": [f"set atom 1 omegaz {-w}", f"set atom 2 omegaz {w}"]}[mode]
+    steps = int(cycles * period / deck.dt)
+    deck.loading = [*start, "fix integrate all nve/sphere", f"run {steps}"]
+    frames, _ = deck.run(tmp_path)
+    column = {"normal": "fx", "slip": "fy", "twisting": "tqx", "bending": "tqz"}[mode]
+    signal = np.array([frames[step].loc[2, column] for step in sorted(frames)])
+    peaks, at = successive_peaks(signal)
+    assert len(peaks) >= cycles - 1
+    decrement = np.polyfit(np.arange(len(peaks)), np.log(peaks), 1)[0]
+    assert -decrement == pytest.approx(2 * math.pi * beta / math.sqrt(1 - beta**2), rel=0.03)
+    assert np.diff(at).mean() * deck.dt == pytest.approx(period, rel=0.01)

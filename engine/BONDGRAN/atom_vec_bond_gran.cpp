@@ -6,10 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include "atom_vec_bond_gran.h"
+#include "bond_gran_brittle.h"
 #include "bond_gran_history.h"
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "force.h"
 #include "memory.h"
 
 using namespace LAMMPS_NS;
@@ -44,15 +46,32 @@ void AtomVecBondGran::settings(int narg, char **arg)
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   a negative format number, then the declared capacity: files of the
+   first layout hold the (positive) capacity where the format now stands
+------------------------------------------------------------------------- */
+
 void AtomVecBondGran::write_restart_settings(FILE *fp)
 {
   AtomVecBond::write_restart_settings(fp);
+  const int format = -RESTART_FORMAT;
+  fwrite(&format,sizeof(int),1,fp);
   fwrite(&declared_bonds_per_atom,sizeof(int),1,fp);
 }
 
 void AtomVecBondGran::read_restart_settings(FILE *fp)
 {
   AtomVecBond::read_restart_settings(fp);
+  int format = 0;
+  if (comm->me == 0 && fread(&format,sizeof(int),1,fp) != 1)
+    error->one(FLERR,"atom_style bond/gran: truncated restart file");
+  MPI_Bcast(&format,1,MPI_INT,0,world);
+  if (format > 0)
+    error->all(FLERR,"Restart file holds atom_style bond/gran data of an older BONDGRAN "
+               "(12 history values per bond, written before the per-bond history store): "
+               "it cannot be read; rerun from the data file");
+  if (format != -RESTART_FORMAT)
+    error->all(FLERR,"atom_style bond/gran: unknown restart format");
   if (comm->me == 0 && fread(&declared_bonds_per_atom,sizeof(int),1,fp) != 1)
     error->one(FLERR,"atom_style bond/gran: truncated restart file");
   MPI_Bcast(&declared_bonds_per_atom,1,MPI_INT,0,world);
@@ -90,11 +109,31 @@ void AtomVecBondGran::grow(int n)
   allocated_slots = slots;
   for (int i = allocated_rows; i < nmax; i++) clear_history(i);
   allocated_rows = nmax;
+  size_exchange_record();
 }
 
 void AtomVecBondGran::grow_reset()
 {
   AtomVecBond::grow_reset();
+  size_exchange_record();  // Special::build calls it after setting maxspecial
+}
+
+/* ----------------------------------------------------------------------
+   tell the exchange how long an atom's record can be, so its buffers keep
+   room for the atom with the most bonds (by default they keep 1000 values,
+   which an atom with some 70 bonds, their histories and specials overruns)
+------------------------------------------------------------------------- */
+
+void AtomVecBondGran::size_exchange_record()
+{
+  // the granular sub-style's record (its AtomVecSphere::pack_exchange)
+  const int granular = 17;
+  // atom style bond's record: length, x, v, tag, type, mask, image,
+  // molecule, bond count, a type and a partner per bond, special counts
+  // and specials; then the history
+  const int bonds = atom->bond_per_atom;
+  const int bond_record = 13 + 2*bonds + 3 + atom->maxspecial;
+  comm->maxexchange_atom = granular + bond_record + NHISTORY*bonds;
 }
 
 void AtomVecBondGran::clear_history(int i)
@@ -117,10 +156,9 @@ void AtomVecBondGran::copy(int i, int j, int delflag)
 
 int AtomVecBondGran::pack_history(int i, double *buf)
 {
-  const int nbond = atom->num_bond[i];
-  for (int m = 0; m < nbond; m++)
-    memcpy(&buf[m*NHISTORY],current_history(atom,i,m),sizeof(double)*NHISTORY);
-  return nbond*NHISTORY;
+  const int n = atom->num_bond[i]*NHISTORY;
+  memcpy(buf,atom->bond_hist[i][0],sizeof(double)*n);
+  return n;
 }
 
 int AtomVecBondGran::unpack_history(int i, const double *buf)
@@ -148,6 +186,10 @@ int AtomVecBondGran::unpack_exchange(double *buf)
 
 int AtomVecBondGran::size_restart()
 {
+  // a restart written during a run (restart command) packs the atoms' copies:
+  // bring them up to date with the bond style's store first
+  BondGranBrittle *bond = dynamic_cast<BondGranBrittle *>(force->bond_match("gran/brittle"));
+  if (bond) bond->store_to_atoms();
   int n = AtomVecBond::size_restart();
   for (int i = 0; i < atom->nlocal; i++) n += atom->num_bond[i]*NHISTORY;
   return n;

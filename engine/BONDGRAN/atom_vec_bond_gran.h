@@ -7,7 +7,8 @@
    The bond part of a bonded-particle atom: molecule ID and bond topology as
    atom style bond, plus BondGran::NHISTORY values of history per bond slot
    (atom->bond_hist), which travel with the atom when it changes processor
-   and are written to and read from restart files.
+   and are written to and read from restart files.  The exchange buffers
+   are sized for the atom with the most bonds (comm->maxexchange_atom).
 ------------------------------------------------------------------------- */
 
 #ifdef ATOM_CLASS
@@ -49,6 +50,7 @@ class AtomVecBondGran : public AtomVecBond {
   int allocated_slots;          // bond slots per row when bond_hist was sized
 
   void clear_history(int i);
+  void size_exchange_record();
   int pack_history(int i, double *buf);
   int unpack_history(int i, const double *buf);
 };

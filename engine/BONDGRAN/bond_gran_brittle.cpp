@@ -25,72 +25,31 @@ using namespace LAMMPS_NS;
 using namespace BondGran;
 using MathConst::MY_PI;
 
-static const char REBUILD_FIX_ID[] = "failcast_bond_rebuild";
+static const char HISTORY_FIX_ID[] = "failcast_bond_history";
 static const double NO_BOND_LIMIT = 1.0e300;
 static const double PRINTED_ROUNDING = 1.0e-12;
 
+/* Cross-section and spring constants of one bond. */
+struct BondGranBrittle::BondSprings {
+  double radius, area, inertia, polar;  // R, A = pi R^2, I = pi R^4/4, J = 2I
+  double normal, shear, twist, bend;    // k_n, k_s, k_t, k_b
+};
+
 /* What the force loop needs of one bond that does not change while the bond
-   lives: its springs, dashpots and strength factors.  Worked out once per
-   bond-list entry (see bond_terms) instead of at every step, which saves the
-   loop a dozen divisions and square roots per bond. */
+   lives: its springs, dashpots, lever arms and strength factors.  Worked out
+   once per bond-list entry (see bond_terms) instead of at every step. */
 struct BondGranBrittle::BondTerms {
   double k_normal, k_shear, k_twist, k_bend;
   double per_area, radius_per_inertia, radius_per_polar;  // sigma, tau from forces
   double tensile_strength;                                 // c_b / tan_phi_b
   double damp_normal, damp_shear, damp_twist, damp_bend;   // dashpot coefficients
+  // lever arm of each end = its share of the centre distance + a fixed length
+  double lever_share_a, lever_share_b, lever_fixed_a, lever_fixed_b;
 };
 
 namespace {
 
-/* A vector stored perpendicular to the bond axis (shear force, bending
-   moment) follows the pair: spin it with the pair's mean rotation about the
-   axis, then drop what now points along the new axis, keeping its length. */
-inline void carry_into_frame(double *vec, const double *axis, double spin_angle)
-{
-  const double length_sq = MathExtra::dot3(vec,vec);
-  if (length_sq == 0.0) return;
-  double turned[3];
-  MathExtra::cross3(axis,vec,turned);
-  for (int k = 0; k < 3; k++) vec[k] += spin_angle*turned[k];
-  const double along = MathExtra::dot3(vec,axis);
-  for (int k = 0; k < 3; k++) vec[k] -= along*axis[k];
-  const double new_length_sq = MathExtra::dot3(vec,vec);
-  if (new_length_sq > 0.0) {
-    const double scale = sqrt(length_sq/new_length_sq);
-    for (int k = 0; k < 3; k++) vec[k] *= scale;
-  }
-}
-
-/* Cross-section and spring constants of one bond. */
-struct BondSprings {
-  double radius, area, inertia, polar;  // R, A = pi R^2, I = pi R^4/4, J = 2I
-  double normal, shear, twist, bend;    // k_n, k_s, k_t, k_b
-
-  BondSprings(double youngs, double poisson, double multiplier,
-              double ri, double rj, double length0)
-  {
-    radius = multiplier*0.5*(ri + rj);
-    area = MY_PI*radius*radius;
-    inertia = 0.25*MY_PI*radius*radius*radius*radius;
-    polar = 2.0*inertia;
-    const double shear_modulus = youngs/(2.0*(1.0 + poisson));
-    normal = youngs*area/length0;
-    shear = shear_modulus*area/length0;
-    twist = shear_modulus*polar/length0;
-    bend = youngs*inertia/length0;
-  }
-};
-
-/* Elastic energy of one bond: its four springs, the bending one as applied. */
-inline double spring_energy(const BondSprings &k, double stretch, const double *hist,
-                            double bending_factor)
-{
-  const double *shear = &hist[BondGran::SHEAR], *bend = &hist[BondGran::BEND];
-  const double twist = hist[BondGran::TWIST];
-  return 0.5*k.normal*stretch*stretch + 0.5*MathExtra::dot3(shear,shear)/k.shear
-         + 0.5*twist*twist/k.twist + 0.5*bending_factor*MathExtra::dot3(bend,bend)/k.bend;
-}
-
+using BondSprings = BondGranBrittle::BondSprings;
 using BondTerms = BondGranBrittle::BondTerms;
 
 /* Relative motion of a bonded pair, b against a, in the bond's frame. */
@@ -112,19 +71,54 @@ struct BondLoads {
   double bend[3];
 };
 
-/* The axis, and the velocities of b's shear-force point and spin relative
-   to a's, split along and across the axis.  False when the centres coincide. */
-inline bool relative_motion(double **x, double **v, double **omega, const double *radius,
-                            int a, int b, bool lever_midpoint, PairMotion &m)
+/* A vector stored perpendicular to the bond axis (shear force, bending
+   moment) follows the pair: spin it with the pair's mean rotation about the
+   axis, then drop what now points along the new axis, keeping its length. */
+inline void carry_into_frame(double *vec, const double *axis, double spin_angle)
+{
+  const double length_sq = MathExtra::dot3(vec,vec);
+  if (length_sq == 0.0) return;
+  double turned[3];
+  MathExtra::cross3(axis,vec,turned);
+  for (int k = 0; k < 3; k++) vec[k] += spin_angle*turned[k];
+  const double along = MathExtra::dot3(vec,axis);
+  for (int k = 0; k < 3; k++) vec[k] -= along*axis[k];
+  const double new_length_sq = MathExtra::dot3(vec,vec);
+  if (new_length_sq > 0.0) {
+    const double scale = sqrt(length_sq/new_length_sq);
+    for (int k = 0; k < 3; k++) vec[k] *= scale;
+  }
+}
+
+/* Elastic energy of one bond: its four springs, the bending one as applied. */
+inline double spring_energy(const BondSprings &k, double stretch, const double *hist,
+                            double bending_factor)
+{
+  const double *shear = &hist[SHEAR], *bend = &hist[BEND];
+  const double twist = hist[TWIST];
+  return 0.5*k.normal*stretch*stretch + 0.5*MathExtra::dot3(shear,shear)/k.shear
+         + 0.5*twist*twist/k.twist + 0.5*bending_factor*MathExtra::dot3(bend,bend)/k.bend;
+}
+
+/* The unit vector from a to b and the centre distance.  False when the
+   centres coincide. */
+inline bool bond_axis(double **x, int a, int b, PairMotion &m)
 {
   MathExtra::sub3(x[b],x[a],m.axis);
   m.length = sqrt(MathExtra::dot3(m.axis,m.axis));
   if (m.length <= 0.0) return false;
   const double inverse_length = 1.0/m.length;
   for (int c = 0; c < 3; c++) m.axis[c] *= inverse_length;
+  return true;
+}
 
-  m.lever_a = lever_midpoint ? 0.5*m.length : radius[a];
-  m.lever_b = lever_midpoint ? 0.5*m.length : radius[b];
+/* The velocities of b's shear-force point and spin relative to a's, split
+   along and across the axis. */
+inline void relative_motion(double **v, double **omega, int a, int b, const BondTerms &k,
+                            PairMotion &m)
+{
+  m.lever_a = k.lever_share_a*m.length + k.lever_fixed_a;
+  m.lever_b = k.lever_share_b*m.length + k.lever_fixed_b;
   double spin_a[3], spin_b[3];
   MathExtra::cross3(omega[a],m.axis,spin_a);
   MathExtra::cross3(omega[b],m.axis,spin_b);
@@ -142,7 +136,6 @@ inline bool relative_motion(double **x, double **v, double **omega, const double
   double mean_spin[3];
   for (int c = 0; c < 3; c++) mean_spin[c] = 0.5*(omega[a][c] + omega[b][c]);
   m.pair_spin = MathExtra::dot3(mean_spin,m.axis);
-  return true;
 }
 
 /* Springs: carry the stored shear force and bending moment along with the
@@ -170,15 +163,18 @@ inline void elastic_forces(double *hist, const PairMotion &m, const BondTerms &k
 
 /* Mohr-Coulomb test on the bond's cross-section: sigma from the normal
    force and the applied bending moment (tension positive), tau from the
-   shear force and the twisting moment. */
-inline bool breaks(const double *hist, const BondLoads &elastic, const BondTerms &k,
-                   double bending_factor, double cohesion, double tan_friction)
+   shear force and the twisting moment.  In the strengths of ESyS-Particle
+   this is F_n/F_nc + |M_b|/M_bc >= 1, or that plus |F_s|/F_sc + |M_t|/M_tc
+   >= 1, with F_nc = c_b A/tan_phi_b, M_bc = c_b I/(R tan_phi_b), F_sc =
+   c_b A and M_tc = c_b J/R. */
+inline bool breaks(const BondLoads &elastic, const BondTerms &k, double cohesion,
+                   double tan_friction)
 {
   const double normal_force = -elastic.normal;  // tension positive
-  const double bend_applied = bending_factor*sqrt(MathExtra::dot3(&hist[BEND],&hist[BEND]));
-  const double sigma = normal_force*k.per_area + bend_applied*k.radius_per_inertia;
-  const double tau = sqrt(MathExtra::dot3(&hist[SHEAR],&hist[SHEAR]))*k.per_area
-                     + fabs(hist[TWIST])*k.radius_per_polar;
+  const double sigma = normal_force*k.per_area
+                       + sqrt(MathExtra::dot3(elastic.bend,elastic.bend))*k.radius_per_inertia;
+  const double tau = sqrt(MathExtra::dot3(elastic.shear,elastic.shear))*k.per_area
+                     + fabs(elastic.twist)*k.radius_per_polar;
   return sigma >= k.tensile_strength || tau >= cohesion - sigma*tan_friction;
 }
 
@@ -194,11 +190,13 @@ inline void damping_forces(const PairMotion &m, const BondTerms &k, BondLoads &d
 }
 
 /* Add the loads to the local ends: b gets the force and the moment, a the
-   opposite, and the shear force turns each particle at its lever arm. */
+   opposite, and the shear force turns each particle at its lever arm.
+   force_b returns the force on b, for the virial. */
 inline void apply_loads(double **f, double **torque, int nlocal, int a, int b,
-                        const PairMotion &m, const BondLoads &elastic, const BondLoads &damping)
+                        const PairMotion &m, const BondLoads &elastic, const BondLoads &damping,
+                        double *force_b)
 {
-  double force_b[3], moment_b[3], shear_b[3];
+  double moment_b[3], shear_b[3];
   for (int c = 0; c < 3; c++) {
     shear_b[c] = elastic.shear[c] + damping.shear[c];
     force_b[c] = (elastic.normal + damping.normal)*m.axis[c] + shear_b[c];
@@ -227,14 +225,19 @@ inline void apply_loads(double **f, double **torque, int nlocal, int a, int b,
 BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
 {
   youngs = poisson = cohesion = tan_friction = radius_multiplier = damping = NULL;
+  bond_radius = HALF_LENGTH;
+  lever_arm = PROPORTIONAL;
   bending_factor = 0.5;
-  lever_midpoint = 0;
   dt_safety = 1.0;
   contact_delay = 1;
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
-  rebuild_fix = NULL;
+  history_fix = NULL;
+  store_changed = false;
   terms_build = -1;
+  // the neighbor's bond list then carries a store row per entry, gathered
+  // from the listing atom's copy at every build
+  n_granhistory(NHISTORY);
 }
 
 BondGranBrittle::~BondGranBrittle()
@@ -271,20 +274,26 @@ void BondGranBrittle::settings(int narg, char **arg)
   for (int iarg = 0; iarg < narg; iarg += 2) {
     if (iarg+1 >= narg)
       error->all(FLERR,"Illegal bond_style gran/brittle command: keyword without value");
-    if (strcmp(arg[iarg],"bending_factor") == 0) {
-      bending_factor = force->numeric(FLERR,arg[iarg+1]);
+    const char *value = arg[iarg+1];
+    if (strcmp(arg[iarg],"bond_radius") == 0) {
+      if (strcmp(value,"half_length") == 0) bond_radius = HALF_LENGTH;
+      else if (strcmp(value,"mean_radius") == 0) bond_radius = MEAN_RADIUS;
+      else error->all(FLERR,"bond_style gran/brittle: bond_radius must be half_length or mean_radius");
+    } else if (strcmp(arg[iarg],"lever_arm") == 0) {
+      if (strcmp(value,"proportional") == 0) lever_arm = PROPORTIONAL;
+      else if (strcmp(value,"radius") == 0) lever_arm = OWN_RADIUS;
+      else if (strcmp(value,"midpoint") == 0) lever_arm = MIDPOINT;
+      else error->all(FLERR,"bond_style gran/brittle: lever_arm must be proportional, radius or midpoint");
+    } else if (strcmp(arg[iarg],"bending_factor") == 0) {
+      bending_factor = force->numeric(FLERR,value);
       if (bending_factor <= 0.0)
         error->all(FLERR,"bond_style gran/brittle: bending_factor must be > 0");
-    } else if (strcmp(arg[iarg],"lever_arm") == 0) {
-      if (strcmp(arg[iarg+1],"radius") == 0) lever_midpoint = 0;
-      else if (strcmp(arg[iarg+1],"midpoint") == 0) lever_midpoint = 1;
-      else error->all(FLERR,"bond_style gran/brittle: lever_arm must be radius or midpoint");
     } else if (strcmp(arg[iarg],"dt_safety") == 0) {
-      dt_safety = force->numeric(FLERR,arg[iarg+1]);
+      dt_safety = force->numeric(FLERR,value);
       if (dt_safety <= 0.0)
         error->all(FLERR,"bond_style gran/brittle: dt_safety must be > 0");
     } else if (strcmp(arg[iarg],"contact_delay") == 0) {
-      contact_delay = force->inumeric(FLERR,arg[iarg+1]);
+      contact_delay = force->inumeric(FLERR,value);
       if (contact_delay < 1)
         error->all(FLERR,"bond_style gran/brittle: contact_delay must be >= 1 (steps)");
     } else {
@@ -362,17 +371,59 @@ void BondGranBrittle::init_style()
   if (!comm->ghost_velocity)
     error->all(FLERR,"Bond style gran/brittle requires ghost velocities "
                "('communicate single vel yes')");
+  if (atom->n_bondhist != NHISTORY)
+    error->all(FLERR,"Bond style gran/brittle: another bond style changed the bond history size");
 
-  if (modify->find_fix(REBUILD_FIX_ID) < 0) {
+  if (modify->find_fix(HISTORY_FIX_ID) < 0) {
     char *fixarg[3];
-    fixarg[0] = (char *) REBUILD_FIX_ID;
+    fixarg[0] = (char *) HISTORY_FIX_ID;
     fixarg[1] = (char *) "all";
-    fixarg[2] = (char *) "bond/gran/rebuild";
+    fixarg[2] = (char *) "bond/gran/history";
     modify->add_fix(3,fixarg);
   }
-  rebuild_fix = modify->fix[modify->find_fix(REBUILD_FIX_ID)];
+  history_fix = modify->fix[modify->find_fix(HISTORY_FIX_ID)];
   check_pending = true;
   terms_build = -1;
+}
+
+/* ----------------------------------------------------------------------
+   cross-section and springs of a bond of the given type between i and j,
+   of rest length length0
+------------------------------------------------------------------------- */
+
+BondGranBrittle::BondSprings BondGranBrittle::springs(int type, int i, int j,
+                                                      double length0) const
+{
+  const double *radius = atom->radius;
+  BondSprings k;
+  // ESyS-Particle's meanR_scaling: half the bond's initial length, which is
+  // the mean radius for touching particles and larger across a gap
+  const double base = bond_radius == HALF_LENGTH ? 0.5*length0 : 0.5*(radius[i] + radius[j]);
+  k.radius = radius_multiplier[type]*base;
+  k.area = MY_PI*k.radius*k.radius;
+  k.inertia = 0.25*MY_PI*k.radius*k.radius*k.radius*k.radius;
+  k.polar = 2.0*k.inertia;
+  const double shear_modulus = youngs[type]/(2.0*(1.0 + poisson[type]));
+  k.normal = youngs[type]*k.area/length0;
+  k.shear = shear_modulus*k.area/length0;
+  k.twist = shear_modulus*k.polar/length0;
+  k.bend = youngs[type]*k.inertia/length0;
+  return k;
+}
+
+/* ----------------------------------------------------------------------
+   distance from i's centre, along the bond to j, to where the bond's shear
+   force acts on i, at centre distance length: with the proportional arm
+   both particles' points coincide at any length, so a rigid rotation of
+   the pair makes no slip and the shear force's torques balance its couple
+------------------------------------------------------------------------- */
+
+double BondGranBrittle::lever(int i, int j, double length) const
+{
+  const double *radius = atom->radius;
+  if (lever_arm == PROPORTIONAL) return radius[i]*length/(radius[i] + radius[j]);
+  if (lever_arm == MIDPOINT) return 0.5*length;
+  return radius[i];
 }
 
 /* ----------------------------------------------------------------------
@@ -384,8 +435,7 @@ BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
                                                        double length0) const
 {
   const double *radius = atom->radius, *rmass = atom->rmass;
-  const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
-                      radius[a],radius[b],length0);
+  const BondSprings k = springs(type,a,b,length0);
   BondTerms terms;
   terms.k_normal = k.normal;
   terms.k_shear = k.shear;
@@ -395,14 +445,28 @@ BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
   terms.radius_per_inertia = k.radius/k.inertia;
   terms.radius_per_polar = k.radius/k.polar;
   terms.tensile_strength = cohesion[type]/tan_friction[type];
-  // a fraction of critical damping of the pair's reduced mass and inertia
+
+  const double share_a = radius[a]/(radius[a] + radius[b]);
+  terms.lever_share_a = lever_arm == PROPORTIONAL ? share_a : lever_arm == MIDPOINT ? 0.5 : 0.0;
+  terms.lever_share_b = lever_arm == PROPORTIONAL ? 1.0 - share_a : terms.lever_share_a;
+  terms.lever_fixed_a = lever_arm == OWN_RADIUS ? radius[a] : 0.0;
+  terms.lever_fixed_b = lever_arm == OWN_RADIUS ? radius[b] : 0.0;
+
+  // each dashpot a fraction of critical damping of its mode of the pair's
+  // relative motion: the stretch moves against the reduced mass; the slip of
+  // the shear-force points also turns both particles, so its inverse mass
+  // adds lever^2/inertia of each; twisting and bending turn the particles
+  // against each other (reduced moment of inertia)
   const double beta = damping[type];
-  const double mass = rmass[a]*rmass[b]/(rmass[a] + rmass[b]);
   const double inertia_a = 0.4*rmass[a]*radius[a]*radius[a];
   const double inertia_b = 0.4*rmass[b]*radius[b]*radius[b];
+  const double lever_a = lever(a,b,length0), lever_b = lever(b,a,length0);
+  const double mass_normal = rmass[a]*rmass[b]/(rmass[a] + rmass[b]);
+  const double mass_slip = 1.0/(1.0/rmass[a] + 1.0/rmass[b] + lever_a*lever_a/inertia_a
+                                + lever_b*lever_b/inertia_b);
   const double inertia = inertia_a*inertia_b/(inertia_a + inertia_b);
-  terms.damp_normal = 2.0*beta*sqrt(mass*k.normal);
-  terms.damp_shear = 2.0*beta*sqrt(mass*k.shear);
+  terms.damp_normal = 2.0*beta*sqrt(mass_normal*k.normal);
+  terms.damp_shear = 2.0*beta*sqrt(mass_slip*k.shear);
   terms.damp_twist = 2.0*beta*sqrt(inertia*k.twist);
   terms.damp_bend = 2.0*beta*sqrt(inertia*bending_factor*k.bend);
   return terms;
@@ -436,6 +500,7 @@ void BondGranBrittle::check_time_step()
   double *radius = atom->radius;
   double *rmass = atom->rmass;
   int **bondlist = neighbor->bondlist;
+  double **store = neighbor->bondhistlist;
   const int nbondlist = neighbor->nbondlist;
 
   double *k_translation, *k_rotation;
@@ -445,20 +510,20 @@ void BondGranBrittle::check_time_step()
 
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
-    const double *hist = atom->bond_hist[i1][bondlist[n][3]];
+    const double *hist = store[n];
     if (is_broken(hist)) continue;
-    double d[3] = {x[i2][0]-x[i1][0], x[i2][1]-x[i1][1], x[i2][2]-x[i1][2]};
+    double d[3];
+    MathExtra::sub3(x[i2],x[i1],d);
     const double length = sqrt(MathExtra::dot3(d,d));
     const double length0 = hist[STATE] == UNSET ? length : hist[LENGTH0];
-    BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
-                  radius[i1],radius[i2],length0);
+    const BondSprings k = springs(type,i1,i2,length0);
     const int ends[2] = {i1,i2};
     for (int e = 0; e < 2; e++) {
       const int i = ends[e];
       if (i >= nlocal) continue;
-      const double lever = lever_midpoint ? 0.5*length : radius[i];
+      const double arm = lever(i,ends[1-e],length);
       k_translation[i] += k.normal;
-      k_rotation[i] += bending_factor*k.bend + k.twist + k.shear*lever*lever;
+      k_rotation[i] += bending_factor*k.bend + k.twist + k.shear*arm*arm;
     }
   }
 
@@ -491,6 +556,12 @@ void BondGranBrittle::compute(int eflag, int vflag)
   if (eflag || vflag) ev_setup(eflag,vflag);
   else evflag = 0;
 
+  int **bondlist = neighbor->bondlist;
+  double **store = neighbor->bondhistlist;
+  const int nbondlist = neighbor->nbondlist;
+  if (nbondlist > 0 && store == NULL)
+    error->one(FLERR,"Bond gran/brittle: the neighbor's bond history store is missing");
+
   if (check_pending) {
     check_time_step();
     check_pending = false;
@@ -498,11 +569,8 @@ void BondGranBrittle::compute(int eflag, int vflag)
 
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **f = atom->f, **torque = atom->torque;
-  double *radius = atom->radius;
   int *tag = atom->tag;
   const int nlocal = atom->nlocal;
-  int **bondlist = neighbor->bondlist;
-  const int nbondlist = neighbor->nbondlist;
   // a run's setup evaluates forces at a step already integrated: it must not
   // add a second increment to the springs (as LIGGGHTS' contact history)
   const double dt = update->setupflag ? 0.0 : update->dt;
@@ -513,13 +581,14 @@ void BondGranBrittle::compute(int eflag, int vflag)
     terms_ready.assign(nbondlist,0);
     terms_build = neighbor->ncalls;
   }
+  if (nbondlist > 0) store_changed = true;
 
   int nbroken_local = 0;
 
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
-    const int slot1 = bondlist[n][3];
-    if (is_broken(atom->bond_hist[i1][slot1])) continue;
+    double *hist = store[n];
+    if (is_broken(hist)) continue;
 
     // Evaluate every bond from its lower-tag end so that the two processors
     // holding a bond across their boundary compute bit-identical histories.
@@ -527,30 +596,33 @@ void BondGranBrittle::compute(int eflag, int vflag)
     const int b = a == i1 ? i2 : i1;
 
     PairMotion motion;
-    if (!relative_motion(x,v,omega,radius,a,b,lever_midpoint,motion))
+    if (!bond_axis(x,a,b,motion))
       error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    int slot2;
-    double *twin;
-    double *hist = current_copy(n,a,motion.length,slot2,twin);
+    if (hist[STATE] == UNSET) {
+      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
+      hist[STATE] = INTACT;
+      hist[LENGTH0] = motion.length;
+    }
     if (!terms_ready[n]) {
       terms[n] = bond_terms(type,a,b,hist[LENGTH0]);
       terms_ready[n] = 1;
     }
     const BondTerms &k = terms[n];
+    relative_motion(v,omega,a,b,k,motion);
 
     BondLoads elastic;
     elastic_forces(hist,motion,k,dt,bending_factor,elastic);
-    if (breaks(hist,elastic,k,bending_factor,cohesion[type],tan_friction[type])) {
-      break_bond(hist,i1,slot1,i2,slot2,twin);
+    if (breaks(elastic,k,cohesion[type],tan_friction[type])) {
+      break_bond(hist);
       // count each bond once: a bond across processors is listed on both
       if (i2 < nlocal || i1 == a) nbroken_local++;
       continue;
     }
     BondLoads damping;
     damping_forces(motion,k,damping);
-    apply_loads(f,torque,nlocal,a,b,motion,elastic,damping);
-    if (evflag)
-      tally_energy_and_virial(a,b,type,motion.length,motion.axis,hist,elastic.normal);
+    double force_b[3];
+    apply_loads(f,torque,nlocal,a,b,motion,elastic,damping,force_b);
+    if (evflag) tally_energy_and_virial(a,b,type,motion.length,motion.axis,hist,force_b);
   }
 
   // a broken pair joins the contact model at a neighbor build at most
@@ -558,106 +630,117 @@ void BondGranBrittle::compute(int eflag, int vflag)
   int nbroken_step = nbroken_local;
   if (comm->nprocs > 1)
     MPI_Allreduce(&nbroken_local,&nbroken_step,1,MPI_INT,MPI_SUM,world);
-  if (nbroken_step > 0 && rebuild_fix->next_reneighbor <= update->ntimestep)
-    rebuild_fix->next_reneighbor = update->ntimestep + contact_delay;
+  if (nbroken_step > 0 && history_fix->next_reneighbor <= update->ntimestep)
+    history_fix->next_reneighbor = update->ntimestep + contact_delay;
 }
 
 /* ----------------------------------------------------------------------
-   the history copy kept current for bond-list entry n (the lower-tag
-   atom's when both atoms are here, see current_history), set up at the
-   bond's first evaluation; slot2 is the bond's slot in i2's list and twin
-   i2's copy, when i2 is local (else -1 and NULL)
+   a broken bond carries no more load; the rest length stays.  The
+   write-back gives it type 0 in both atoms, which takes it out of the bond
+   list at the next build (so its atoms may drift apart beyond the ghost
+   cut-off) and out of write_data
 ------------------------------------------------------------------------- */
 
-double *BondGranBrittle::current_copy(int n, int a, double length, int &slot2, double *&twin)
-{
-  int **bondlist = neighbor->bondlist;
-  const int i1 = bondlist[n][0], i2 = bondlist[n][1], slot1 = bondlist[n][3];
-  double ***bond_hist = atom->bond_hist;
-  double *own = bond_hist[i1][slot1];
-  const bool partner_local = i2 < atom->nlocal;
-
-  slot2 = -1;
-  if (partner_local) {
-    const double known = own[a == i1 ? SLOT_HIGHER : SLOT_LOWER];
-    slot2 = (own[STATE] == UNSET || known < 0) ? partner_slot(i2,atom->tag[i1]) : (int) known;
-  }
-  double *hist = (a == i1 || !partner_local) ? own : bond_hist[i2][slot2];
-  twin = partner_local ? (hist == own ? bond_hist[i2][slot2] : own) : NULL;
-
-  if (hist[STATE] == UNSET || (partner_local && hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] < 0)) {
-    if (hist[STATE] == UNSET) {
-      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
-      hist[STATE] = INTACT;
-      hist[LENGTH0] = length;
-    }
-    hist[a == i1 ? SLOT_LOWER : SLOT_HIGHER] = slot1;
-    hist[a == i1 ? SLOT_HIGHER : SLOT_LOWER] = slot2;
-    if (twin) memcpy(twin,hist,sizeof(double)*NHISTORY);
-  }
-  return hist;
-}
-
-/* ----------------------------------------------------------------------
-   a broken bond: no more loads, out of the bond list at the next build
-   (type 0, so its atoms may drift apart beyond the ghost cut-off) and out
-   of write_data; the rest length and the slots stay
-------------------------------------------------------------------------- */
-
-void BondGranBrittle::break_bond(double *hist, int i1, int slot1, int i2, int slot2,
-                                 double *twin) const
+void BondGranBrittle::break_bond(double *hist) const
 {
   for (int c = SHEAR; c <= BEND+2; c++) hist[c] = 0.0;
   hist[STATE] = BROKEN;
   hist[BROKEN_AT] = (double) update->ntimestep;
-  atom->bond_type[i1][slot1] = 0;
-  if (twin) {
-    memcpy(twin,hist,sizeof(double)*NHISTORY);
-    atom->bond_type[i2][slot2] = 0;
-  }
 }
 
 /* ----------------------------------------------------------------------
-   the bond's elastic energy and its normal force's virial
+   write the store back to both atoms' copies, where the atoms are local;
+   a bond across processors is evolved identically on both, so each
+   processor writes its own atom's copy
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::store_to_atoms()
+{
+  if (!store_changed) return;
+  int **bondlist = neighbor->bondlist;
+  double **store = neighbor->bondhistlist;
+  double ***bond_hist = atom->bond_hist;
+  int **bond_type = atom->bond_type;
+  const int nlocal = atom->nlocal;
+  for (int n = 0; n < neighbor->nbondlist; n++) {
+    const int i1 = bondlist[n][0], i2 = bondlist[n][1], slot1 = bondlist[n][3];
+    const double *hist = store[n];
+    const bool broken = is_broken(hist);
+    memcpy(bond_hist[i1][slot1],hist,sizeof(double)*NHISTORY);
+    if (broken) bond_type[i1][slot1] = 0;
+    if (i2 < nlocal) {
+      const int slot2 = partner_slot(i2,atom->tag[i1]);
+      memcpy(bond_hist[i2][slot2],hist,sizeof(double)*NHISTORY);
+      if (broken) bond_type[i2][slot2] = 0;
+    }
+  }
+  store_changed = false;
+}
+
+/* ----------------------------------------------------------------------
+   the bond's elastic energy, and the virial of its whole force on the
+   pair (normal, shear and damping; the moments are couples and add none),
+   half to each end this processor owns as Bond::ev_tally does
 ------------------------------------------------------------------------- */
 
 void BondGranBrittle::tally_energy_and_virial(int a, int b, int type, double length,
                                               const double *axis, const double *hist,
-                                              double normal_on_b)
+                                              const double *force_b)
 {
-  double *radius = atom->radius;
-  const BondSprings springs(youngs[type],poisson[type],radius_multiplier[type],
-                            radius[a],radius[b],hist[LENGTH0]);
-  const double ebond = spring_energy(springs,length - hist[LENGTH0],hist,bending_factor);
-  const double fbond = normal_on_b/length;
-  ev_tally(a,b,atom->nlocal,0,ebond,fbond,-axis[0]*length,-axis[1]*length,-axis[2]*length);
+  const int nlocal = atom->nlocal;
+  const double ends_here = 0.5*((a < nlocal) + (b < nlocal));
+  if (eflag_either) {
+    const BondSprings k = springs(type,a,b,hist[LENGTH0]);
+    const double ebond = spring_energy(k,length - hist[LENGTH0],hist,bending_factor);
+    if (eflag_global) energy += ends_here*ebond;
+    if (eflag_atom) {
+      if (a < nlocal) eatom[a] += 0.5*ebond;
+      if (b < nlocal) eatom[b] += 0.5*ebond;
+    }
+  }
+  if (vflag_either) {
+    // sum over both ends of x_i (x) F_i = (x_b - x_a) (x) F_b
+    double v[6];
+    v[0] = axis[0]*length*force_b[0];
+    v[1] = axis[1]*length*force_b[1];
+    v[2] = axis[2]*length*force_b[2];
+    v[3] = axis[0]*length*force_b[1];
+    v[4] = axis[0]*length*force_b[2];
+    v[5] = axis[1]*length*force_b[2];
+    if (vflag_global)
+      for (int c = 0; c < 6; c++) virial[c] += ends_here*v[c];
+    if (vflag_atom) {
+      if (a < nlocal) for (int c = 0; c < 6; c++) vatom[a][c] += 0.5*v[c];
+      if (b < nlocal) for (int c = 0; c < 6; c++) vatom[b][c] += 0.5*v[c];
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------
    elastic energy of this processor's share of the intact bonds, from the
-   current positions and histories (computed on demand: outputs need it
+   current positions and the store (computed on demand: outputs need it
    rarely, the force loop every step)
 ------------------------------------------------------------------------- */
 
 double BondGranBrittle::elastic_energy() const
 {
   double **x = atom->x;
-  double *radius = atom->radius;
   const int nlocal = atom->nlocal;
   int **bondlist = neighbor->bondlist;
-  double energy = 0.0;
+  double **store = neighbor->bondhistlist;
+  double energy_here = 0.0;
   for (int n = 0; n < neighbor->nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
-    const double *hist = current_history(atom,i1,bondlist[n][3]);
+    const double *hist = store[n];
     if (hist[STATE] != INTACT) continue;
-    const double d[3] = {x[i2][0]-x[i1][0], x[i2][1]-x[i1][1], x[i2][2]-x[i1][2]};
-    const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
-                        radius[i1],radius[i2],hist[LENGTH0]);
+    double d[3];
+    MathExtra::sub3(x[i2],x[i1],d);
+    const BondSprings k = springs(type,i1,i2,hist[LENGTH0]);
     const double stretch = sqrt(MathExtra::dot3(d,d)) - hist[LENGTH0];
     // half to each end this processor owns, so a bond across processors counts once
-    energy += 0.5*spring_energy(k,stretch,hist,bending_factor)*((i1 < nlocal) + (i2 < nlocal));
+    energy_here += 0.5*spring_energy(k,stretch,hist,bending_factor)*((i1 < nlocal) + (i2 < nlocal));
   }
-  return energy;
+  return energy_here;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -668,9 +751,16 @@ double BondGranBrittle::equilibrium_distance(int)
   return 0.0;
 }
 
+/* ----------------------------------------------------------------------
+   restart: a negative format number first (an older file has a positive
+   Young's modulus there), then the coefficients and the conventions
+------------------------------------------------------------------------- */
+
 void BondGranBrittle::write_restart(FILE *fp)
 {
+  const double format = -RESTART_FORMAT;
   const int n = atom->nbondtypes;
+  fwrite(&format,sizeof(double),1,fp);
   fwrite(&youngs[1],sizeof(double),n,fp);
   fwrite(&poisson[1],sizeof(double),n,fp);
   fwrite(&cohesion[1],sizeof(double),n,fp);
@@ -679,7 +769,8 @@ void BondGranBrittle::write_restart(FILE *fp)
   fwrite(&damping[1],sizeof(double),n,fp);
   fwrite(&bending_factor,sizeof(double),1,fp);
   fwrite(&dt_safety,sizeof(double),1,fp);
-  fwrite(&lever_midpoint,sizeof(int),1,fp);
+  fwrite(&bond_radius,sizeof(int),1,fp);
+  fwrite(&lever_arm,sizeof(int),1,fp);
   fwrite(&contact_delay,sizeof(int),1,fp);
 }
 
@@ -688,19 +779,31 @@ void BondGranBrittle::read_restart(FILE *fp)
   allocate();
   const int n = atom->nbondtypes;
   double *arrays[6] = {youngs,poisson,cohesion,tan_friction,radius_multiplier,damping};
+  double format = 0.0;
   if (comm->me == 0) {
-    size_t got = 0;
-    for (int a = 0; a < 6; a++) got += fread(&arrays[a][1],sizeof(double),n,fp);
-    got += fread(&bending_factor,sizeof(double),1,fp);
-    got += fread(&dt_safety,sizeof(double),1,fp);
-    got += fread(&lever_midpoint,sizeof(int),1,fp);
-    got += fread(&contact_delay,sizeof(int),1,fp);
-    if (got != (size_t) (6*n + 4)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
+    size_t got = fread(&format,sizeof(double),1,fp);
+    if (got == 1 && format == -RESTART_FORMAT) {
+      for (int a = 0; a < 6; a++) got += fread(&arrays[a][1],sizeof(double),n,fp);
+      got += fread(&bending_factor,sizeof(double),1,fp);
+      got += fread(&dt_safety,sizeof(double),1,fp);
+      got += fread(&bond_radius,sizeof(int),1,fp);
+      got += fread(&lever_arm,sizeof(int),1,fp);
+      got += fread(&contact_delay,sizeof(int),1,fp);
+      if (got != (size_t) (6*n + 6)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
+    }
   }
+  MPI_Bcast(&format,1,MPI_DOUBLE,0,world);
+  if (format > 0.0)
+    error->all(FLERR,"Restart file holds bond style gran/brittle settings of an older BONDGRAN "
+               "(written before the per-bond history store and the ESyS-Particle conventions): "
+               "it cannot be continued; rerun from the data file");
+  if (format != -RESTART_FORMAT)
+    error->all(FLERR,"Bond gran/brittle: unknown restart format");
   for (int a = 0; a < 6; a++) MPI_Bcast(&arrays[a][1],n,MPI_DOUBLE,0,world);
   MPI_Bcast(&bending_factor,1,MPI_DOUBLE,0,world);
   MPI_Bcast(&dt_safety,1,MPI_DOUBLE,0,world);
-  MPI_Bcast(&lever_midpoint,1,MPI_INT,0,world);
+  MPI_Bcast(&bond_radius,1,MPI_INT,0,world);
+  MPI_Bcast(&lever_arm,1,MPI_INT,0,world);
   MPI_Bcast(&contact_delay,1,MPI_INT,0,world);
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
@@ -713,11 +816,11 @@ double BondGranBrittle::single(int type, double rsq, int i, int j, double &fforc
 {
   fforce = 0.0;
   if (i >= atom->nlocal) return 0.0;
+  store_to_atoms();
   const double *hist = atom->bond_hist[i][partner_slot(i,atom->tag[j])];
   if (hist[STATE] != INTACT) return 0.0;
   const double length = sqrt(rsq);
-  const BondSprings k(youngs[type],poisson[type],radius_multiplier[type],
-                      atom->radius[i],atom->radius[j],hist[LENGTH0]);
+  const BondSprings k = springs(type,i,j,hist[LENGTH0]);
   const double stretch = length - hist[LENGTH0];
   if (length > 0.0) fforce = -k.normal*stretch/length;
   return 0.5*k.normal*stretch*stretch;

@@ -2,30 +2,30 @@
    failcast BONDGRAN package for LIGGGHTS-PUBLIC 3.8.0
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 
-   bond_style gran/brittle [bending_factor F] [lever_arm radius|midpoint]
-                           [dt_safety S (default 1)] [contact_delay N (default 1)]
-   bond_coeff T E_b nu_b c_b tan_phi_b [radius_multiplier L] [damping B]
+   bond_style gran/brittle [bond_radius half_length|mean_radius]
+                           [lever_arm proportional|radius|midpoint]
+                           [bending_factor F] [dt_safety S] [contact_delay N]
+   bond_coeff T E_b nu_b c_b tan_phi_b [radius_multiplier lambda] [damping B]
 
    Brittle beam (parallel bond) between two spheres, after Potyondy & Cundall
    (2004) and Wang (2009): normal, shear, twisting and bending springs of a
-   circular cross-section of radius R = L*(r_i+r_j)/2, stiffnesses
+   circular cross-section of radius R, stiffnesses
      k_n = E_b A/L0, k_s = G_b A/L0, k_t = G_b J/L0, k_b = E_b I/L0,
    shear force and moments accumulated incrementally as bond history, and a
    permanent Mohr-Coulomb break when tau >= c_b - sigma*tan_phi_b or
    sigma >= c_b/tan_phi_b, with sigma = F_n/A + |M_b| R/I (tension positive)
-   and tau = |F_s|/A + |M_t| R/J.  Defaults follow ESyS-Particle's
-   BrittleBeam: the applied bending moment is half of k_b*angle
-   (bending_factor 0.5) and the shear force acts at each particle's surface
-   (lever_arm radius).  Damping B is a fraction of critical on the relative
-   velocities of the bonded pair.
+   and tau = |F_s|/A + |M_t| R/J.  The defaults follow ESyS-Particle 2.3's
+   BrittleBeam bond: R = lambda*L0/2 (bond_radius half_length), the shear force
+   turns particle i with the lever arm r_i*L/(r_i+r_j) (lever_arm
+   proportional) and the applied bending moment is half of k_b*angle
+   (bending_factor 0.5).  Damping B is a fraction of critical damping of
+   each mode of the pair's relative motion.  See doc/bond_gran.txt.
 
    Needs newton_bond off (every bond listed by both atoms) and ghost
-   velocities (communicate single vel yes).  On the first force evaluation of
-   every run it computes the critical time step of the bond network and stops
-   with an error if the time step exceeds dt_safety times it.  A broken pair
-   joins the contact model (pair_style gran) at a neighbor rebuild at most
-   contact_delay steps after the break: 1 rebuilds on the next step, more
-   lets the breaks of a burst share one rebuild.
+   velocities (communicate single vel yes).  While a run goes on the
+   histories live in a store with one row per bond-list entry (LIGGGHTS'
+   neighbor->bondhistlist, gathered from the atoms at every bond-list
+   build); store_to_atoms writes it back to both atoms' copies.
 ------------------------------------------------------------------------- */
 
 #ifdef BOND_CLASS
@@ -59,21 +59,30 @@ class BondGranBrittle : public Bond {
   double critical_timestep() const { return dt_critical; }
   // elastic energy of this processor's share of the intact bonds, now
   double elastic_energy() const;
+  // write the store back to the local atoms' copies, if the force loop
+  // changed it since the last write-back
+  void store_to_atoms();
 
-  // constant terms of one bond (springs, dashpots, strength factors)
+  // cross-section and springs of one bond; the constant terms the force
+  // loop needs (springs, dashpots, strength factors)
+  struct BondSprings;
   struct BondTerms;
 
  private:
   // per bond type
   double *youngs, *poisson, *cohesion, *tan_friction, *radius_multiplier, *damping;
 
+  enum BondRadius { HALF_LENGTH, MEAN_RADIUS };
+  enum LeverArm { PROPORTIONAL, OWN_RADIUS, MIDPOINT };
+  int bond_radius;         // how R follows from the pair (BondRadius)
+  int lever_arm;           // where the shear force acts (LeverArm)
   double bending_factor;   // applied bending moment / (k_b * angle)
-  int lever_midpoint;      // 1: shear force acts at the bond midpoint
   double dt_safety;        // largest allowed dt / critical dt
   int contact_delay;       // steps from a break to the neighbor rebuild
   double dt_critical;      // of the current bond network, set each run
   bool check_pending;      // compute the critical step at the next evaluation
-  class Fix *rebuild_fix;  // forces a neighbor rebuild after a break
+  class Fix *history_fix;  // writes the store back; forces a rebuild after a break
+  bool store_changed;      // the force loop changed the store since the last write-back
 
   // constant terms of each entry of the neighbor's bond list, valid while
   // that list is (terms_build: neighbor build they belong to, -1 = none)
@@ -81,14 +90,15 @@ class BondGranBrittle : public Bond {
   std::vector<char> terms_ready;
   bigint terms_build;
   BondTerms bond_terms(int type, int a, int b, double length0) const;
+  BondSprings springs(int type, int i, int j, double length0) const;
+  double lever(int i, int j, double length) const;
 
   void allocate();
   void check_time_step();
   int partner_slot(int i, int partner_tag) const;
-  double *current_copy(int n, int a, double length, int &slot2, double *&twin);
-  void break_bond(double *hist, int i1, int slot1, int i2, int slot2, double *twin) const;
+  void break_bond(double *hist) const;
   void tally_energy_and_virial(int a, int b, int type, double length, const double *axis,
-                               const double *hist, double normal_on_b);
+                               const double *hist, const double *force_b);
 };
 
 }
@@ -99,6 +109,11 @@ class BondGranBrittle : public Bond {
 /* ERROR/WARNING messages:
 
 E: Bond style gran/brittle requires atom style hybrid granular bond/gran
+
+E: Restart file holds bond style gran/brittle settings of an older BONDGRAN
+
+Files written before the per-bond history store cannot be continued: rerun
+from the data file.
 
 E: Bond style gran/brittle requires newton_bond off (use 'newton off')
 

@@ -15,7 +15,10 @@
 namespace LAMMPS_NS {
 namespace BondGran {
 
-// Values stored per bond slot (atom->bond_hist[atom][slot][value]).
+/* Values stored per bond: in the bond style's store (one row per entry of
+   the neighbor's bond list, neighbor->bondhistlist) while a run evolves
+   them, and in both atoms' copies (atom->bond_hist[atom][slot]) that travel
+   with the atoms and go into restart files. */
 enum HistoryValue {
   STATE = 0,      // UNSET until the bond's first force evaluation, then INTACT or BROKEN
   LENGTH0 = 1,    // centre distance when the bond was first evaluated
@@ -23,37 +26,27 @@ enum HistoryValue {
   TWIST = 5,      // twisting moment on the higher-tag particle, along the bond axis
   BEND = 6,       // 6,7,8: bending moment on the higher-tag particle (full k_b * angle)
   BROKEN_AT = 9,  // time step at which the bond broke
-  SLOT_LOWER = 10,   // the bond's slot in its lower-tag atom's list (-1: not yet known here)
-  SLOT_HIGHER = 11,  // the bond's slot in its higher-tag atom's list
-  NHISTORY = 12
+  NHISTORY = 10
 };
 
 const double UNSET = 0.0;
 const double INTACT = 1.0;
 const double BROKEN = 2.0;
 
-inline bool is_broken(const double *history) { return history[STATE] == BROKEN; }
+/* Restart files mark their BONDGRAN sections with a negative number where
+   files of the first layout (12 values per bond, written before the store)
+   hold a positive one: the readers tell the two apart and refuse the old. */
+const int RESTART_FORMAT = 2;
 
-/* Both atoms of a bond keep a copy of its history.  The lower-tag atom's copy
-   is the one kept current when both atoms are on this processor (a bond
-   across processors is evolved identically on both); the other copy follows
-   it on breaking, and whenever the atom's data leave the processor (exchange,
-   restart) the current copy is what gets packed. */
-inline const double *current_history(Atom *atom, int i, int m)
-{
-  double *own = atom->bond_hist[i][m];
-  const int partner = atom->bond_atom[i][m];
-  if (partner > atom->tag[i] || own[STATE] == UNSET || own[SLOT_LOWER] < 0) return own;
-  const int j = atom->map(partner);
-  if (j < 0 || j >= atom->nlocal) return own;
-  return atom->bond_hist[j][(int) own[SLOT_LOWER]];
-}
+inline bool is_broken(const double *history) { return history[STATE] == BROKEN; }
 
 }  // namespace BondGran
 
 /* True when local atom i holds an unbroken bond to atom j.  With newton_bond
    off every bond is listed by both its atoms, so looking at i suffices.
-   Ghost i (never used by the granular pair lists) is answered with false. */
+   Ghost i (never used by the granular pair lists) is answered with false.
+   The neighbor lists are built right after the bond style has written its
+   store back to the atoms, so the atoms' copies are current here. */
 inline bool bondgran_intact_bond(Atom *atom, int i, int j)
 {
   double ***history = atom->bond_hist;

@@ -42,7 +42,9 @@ void ComputeBondBroken::compute_vector()
 {
   invoked_vector = update->ntimestep;
 
+  // the atoms' copies hold the bond states once the store is written back;
   // every bond is listed by both its atoms: count it at its lower-tag end
+  bond->store_to_atoms();
   double counts_local[3] = {0.0, 0.0, bond->elastic_energy()}, counts[3];
   int *tag = atom->tag;
   for (int i = 0; i < atom->nlocal; i++)

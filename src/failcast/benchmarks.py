@@ -82,13 +82,16 @@ def cost_per_particle_step(segments: list[dict]) -> float:
     return 1e6 * core_seconds / particle_steps
 
 
-# a time step well inside the stable range and a neighbor rebuild on the
-# step after every break, then one change at a time up to the study's settings
-CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1)
+# a time step well inside the stable range, a neighbor rebuild on the step
+# after every break and the Hertz contact every build has, then one change at
+# a time up to the study's settings.  The deck leaves the bond conventions at
+# the engine's defaults: a baseline build runs its own.
+CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1, contact_model="hertz")
 SETTINGS_STEPS = [
-    ("cautious settings (dt 0.5 x critical, contact_delay 1)", CAUTIOUS_SETTINGS),
+    ("cautious settings (dt 0.5 x critical, contact_delay 1, Hertz contact)", CAUTIOUS_SETTINGS),
     ("time step 0.7 x critical", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7)),
-    ("study settings (also contact_delay 10)", Loading()),
+    ("contact_delay 10", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7, contact_delay=10)),
+    ("study settings (also the linear contact)", Loading()),
 ]
 
 

@@ -108,6 +108,12 @@ SOURCE_PATCHES = [
         count=5,
     ),
     SourcePatch(
+        "src/irregular.cpp",
+        "#define BUFEXTRA 1000",
+        "#define BUFEXTRA (1000 + comm->maxexchange_atom) // room for the largest atom (BONDGRAN)",
+        "atoms with many bonds outgrow the fixed room for one atom's record when they migrate",
+    ),
+    SourcePatch(
         "src/neigh_gran.cpp",
         '#include "neighbor.h"',
         '#include "neighbor.h"\n#include "bond_gran_history.h"',
@@ -149,9 +155,15 @@ def instruction_set() -> str:
     return "x86-64-v3" if X86_64_V3_FLAGS <= set(flags) else "x86-64"
 
 
+def package_files() -> list[Path]:
+    """BONDGRAN's files that go into LIGGGHTS' src/: its sources, and the list of
+    contact-model combinations it adds to those LIGGGHTS compiles."""
+    return sorted(PACKAGE_DIR.glob("*.[ch]*")) + [PACKAGE_DIR / "style_contact_model_user.whitelist"]
+
+
 def build_key() -> str:
     """Hash of everything the binary depends on (sources, Makefile, edits, CPU level)."""
-    inputs = sorted(PACKAGE_DIR.glob("*.[ch]*")) + [MAKEFILE]
+    inputs = package_files() + [MAKEFILE]
     digest = hashlib.sha256(_sha256_of(inputs).encode())
     digest.update(SOURCE_TARBALL.encode())
     digest.update(instruction_set().encode())
@@ -248,7 +260,7 @@ def _prepared_tree(tarball: Path, scratch: Path) -> Path:
     apply_source_patches(tree)
     src = tree / "src"
     # what `make yes-molecule` does: BONDGRAN's atom style derives from MOLECULE's
-    for source in list((src / "MOLECULE").glob("*.[ch]*")) + list(PACKAGE_DIR.glob("*.[ch]*")):
+    for source in list((src / "MOLECULE").glob("*.[ch]*")) + package_files():
         shutil.copy2(source, src / source.name)
     shutil.copy2(MAKEFILE, src / "MAKE" / MAKEFILE.name)
     # one word: restart files parse the version as "Version NAME MAJOR.MINOR..."
@@ -269,9 +281,15 @@ def _sync_tree(fresh: Path, work: Path) -> None:
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(source, target)
     generated = ("style_", "version_liggghts.h", "lmpinstalledpkgs")
+    removed = []
     for stale in (work / "src").glob("*.[ch]*"):
         if not (fresh / "src" / stale.name).exists() and not stale.name.startswith(generated):
             stale.unlink()
+            removed.append(stale.name)
+    # make's dependency files naming a removed header would stop the build
+    for depends in (work / "src").glob("Obj_*/*.d"):
+        if any(name in depends.read_text(errors="replace") for name in removed):
+            depends.unlink()
 
 
 def build(jobs: int | None = None, force: bool = False) -> Path:

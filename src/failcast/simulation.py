@@ -31,6 +31,10 @@ from failcast.deck import render, write_platen_stl
 from failcast.macro import macro_properties, with_time_to_failure
 from failcast.sanity import check_run
 
+# LIGGGHTS' normal contact model of unbonded pairs: BONDGRAN's linear spring
+# with ESyS-Particle's stiffness from E_b and nu_b, or Hertz with modulus E_b
+CONTACT_MODELS = {"linear": "hooke/cylinder", "hertz": "hertz"}
+
 FEATURES = ["vx_mean", "vx_std", "vy_mean", "vy_std", "vz_mean", "vz_std", "bonds"]
 CHECKPOINT_COLUMNS = ["step", "time", "displacement", "strain", "stress", "lateral_strain",
                       *FEATURES, "broken_bonds", "particles", "kinetic_energy"]
@@ -99,6 +103,7 @@ class Loading:
     skin_fraction: float = 0.5  # neighbor skin as a fraction of r_min
     contact_delay: int = 10  # steps from a bond's break to its pair's first contact check
     friction: float = 0.6  # Coulomb friction of unbonded contacts and platens
+    contact_model: str = "linear"  # unbonded pairs: "linear" (ESyS-Particle's) or "hertz"
     platen_stiffness: float = 10.0  # platen contact spring / stiffest bond's normal spring
     restitution: float = 0.5
     bending_factor: float = 0.5
@@ -110,6 +115,9 @@ class Loading:
         for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
+        if self.contact_model not in CONTACT_MODELS:
+            raise ValueError(f"loading contact_model must be one of {sorted(CONTACT_MODELS)}, "
+                             f"got {self.contact_model!r}")
 
 
 @dataclass(frozen=True)
@@ -149,6 +157,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "comm_cutoff": longest_bond + skin,
         "data_file": "sample.data",
         "skin": skin,
+        "contact_model": CONTACT_MODELS[loading.contact_model],
         "contact_E": micro.E_b, "contact_nu": micro.nu_b,
         "restitution": loading.restitution, "friction": loading.friction,
         "bending_factor": loading.bending_factor, "dt_safety": loading.dt_safety,

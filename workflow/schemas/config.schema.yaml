@@ -146,6 +146,7 @@ properties:
       max_steps: {type: integer, minimum: 1, default: 400000, description: "hard cap on a run's steps"}
       bond_damping: {type: number, minimum: 0, default: 0.05, description: "bond damping, fraction of critical"}
       friction: {type: number, minimum: 0, default: 0.6, description: "Coulomb friction of unbonded contacts and platens"}
+      contact_model: {type: string, enum: [linear, hertz], default: linear, description: "contact of broken and never-bonded pairs: linear, ESyS-Particle's frictional contact (k_n = pi E_b (r_i+r_j)/4, k_t = pi G_b (r_i+r_j)/4), or hertz, Hertz-Mindlin with Young's modulus E_b (about 50 times softer at a rock's overlaps)"}
       platen_stiffness: {type: number, exclusiveMinimum: 0, default: 10.0, description: "platen contact spring / an r_max bond's normal spring"}
   learning:
     description: "the Random Forests, their grid search and SHAP"
