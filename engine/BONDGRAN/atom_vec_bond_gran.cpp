@@ -66,12 +66,7 @@ void AtomVecBondGran::read_restart_settings(FILE *fp)
   if (comm->me == 0 && fread(&format,sizeof(int),1,fp) != 1)
     error->one(FLERR,"atom_style bond/gran: truncated restart file");
   MPI_Bcast(&format,1,MPI_INT,0,world);
-  if (format > 0)
-    error->all(FLERR,"Restart file holds atom_style bond/gran data of an older BONDGRAN "
-               "(12 history values per bond, written before the per-bond history store): "
-               "it cannot be read; rerun from the data file");
-  if (format != -RESTART_FORMAT)
-    error->all(FLERR,"atom_style bond/gran: unknown restart format");
+  require_restart_format(error,format,"atom_style bond/gran data");
   if (comm->me == 0 && fread(&declared_bonds_per_atom,sizeof(int),1,fp) != 1)
     error->one(FLERR,"atom_style bond/gran: truncated restart file");
   MPI_Bcast(&declared_bonds_per_atom,1,MPI_INT,0,world);

@@ -446,11 +446,11 @@ BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
   terms.radius_per_polar = k.radius/k.polar;
   terms.tensile_strength = cohesion[type]/tan_friction[type];
 
-  const double share_a = radius[a]/(radius[a] + radius[b]);
-  terms.lever_share_a = lever_arm == PROPORTIONAL ? share_a : lever_arm == MIDPOINT ? 0.5 : 0.0;
-  terms.lever_share_b = lever_arm == PROPORTIONAL ? 1.0 - share_a : terms.lever_share_a;
-  terms.lever_fixed_a = lever_arm == OWN_RADIUS ? radius[a] : 0.0;
-  terms.lever_fixed_b = lever_arm == OWN_RADIUS ? radius[b] : 0.0;
+  // every lever arm is affine in the centre distance
+  terms.lever_fixed_a = lever(a,b,0.0);
+  terms.lever_fixed_b = lever(b,a,0.0);
+  terms.lever_share_a = lever(a,b,1.0) - terms.lever_fixed_a;
+  terms.lever_share_b = lever(b,a,1.0) - terms.lever_fixed_b;
 
   // each dashpot a fraction of critical damping of its mode of the pair's
   // relative motion: the stretch moves against the reduced mass; the slip of
@@ -793,12 +793,7 @@ void BondGranBrittle::read_restart(FILE *fp)
     }
   }
   MPI_Bcast(&format,1,MPI_DOUBLE,0,world);
-  if (format > 0.0)
-    error->all(FLERR,"Restart file holds bond style gran/brittle settings of an older BONDGRAN "
-               "(written before the per-bond history store and the ESyS-Particle conventions): "
-               "it cannot be continued; rerun from the data file");
-  if (format != -RESTART_FORMAT)
-    error->all(FLERR,"Bond gran/brittle: unknown restart format");
+  require_restart_format(error,format,"bond style gran/brittle settings");
   for (int a = 0; a < 6; a++) MPI_Bcast(&arrays[a][1],n,MPI_DOUBLE,0,world);
   MPI_Bcast(&bending_factor,1,MPI_DOUBLE,0,world);
   MPI_Bcast(&dt_safety,1,MPI_DOUBLE,0,world);

@@ -112,8 +112,8 @@ E: Bond style gran/brittle requires atom style hybrid granular bond/gran
 
 E: Restart file holds bond style gran/brittle settings of an older BONDGRAN
 
-Files written before the per-bond history store cannot be continued: rerun
-from the data file.
+Files written before the per-bond history store cannot be read: rerun from
+the data file.
 
 E: Bond style gran/brittle requires newton_bond off (use 'newton off')
 

@@ -10,7 +10,9 @@
 #ifndef LMP_BOND_GRAN_HISTORY_H
 #define LMP_BOND_GRAN_HISTORY_H
 
+#include <stdio.h>
 #include "atom.h"
+#include "error.h"
 
 namespace LAMMPS_NS {
 namespace BondGran {
@@ -37,6 +39,23 @@ const double BROKEN = 2.0;
    files of the first layout (12 values per bond, written before the store)
    hold a positive one: the readers tell the two apart and refuse the old. */
 const int RESTART_FORMAT = 2;
+
+/* Stop, on every processor, when a restart section's format number (read
+   on processor 0 and broadcast) is not this layout's. */
+inline void require_restart_format(Error *error, double format, const char *section)
+{
+  char msg[512];
+  if (format > 0.0) {
+    snprintf(msg,sizeof(msg),"Restart file holds %s of an older BONDGRAN (written before the "
+             "per-bond history store, with 12 history values per bond): it cannot be read; "
+             "rerun from the data file",section);
+    error->all(FLERR,msg);
+  }
+  if (format != -RESTART_FORMAT) {
+    snprintf(msg,sizeof(msg),"Restart file holds %s in an unknown BONDGRAN format",section);
+    error->all(FLERR,msg);
+  }
+}
 
 inline bool is_broken(const double *history) { return history[STATE] == BROKEN; }
 
