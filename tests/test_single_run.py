@@ -138,6 +138,15 @@ def test_config_errors_name_the_key(tmp_path):
         configuration.validate(config)
 
 
+def test_an_unknown_contact_model_is_refused_by_name():
+    config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
+    config["loading"]["contact_model"] = "hooke"
+    with pytest.raises(configuration.ConfigError, match="contact_model"):
+        configuration.validate(config)
+    with pytest.raises(ValueError, match="contact_model"):
+        dataclasses.replace(SMALL_LOADING, contact_model="hooke")
+
+
 @pytest.mark.engine
 def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
     config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
