@@ -4,10 +4,10 @@
 particles and reports the cost per particle-step on one core before and
 after the stress peak, from LIGGGHTS' own loop timers, with the engine's
 build time.  It runs the same sample side by side at cautious settings
-(time step 0.5 x critical, a rebuild on the step after every break) and at
-the study's, and with ``--baseline BINARY`` (repeatable) first on other
-engine builds at the cautious settings, so every speed-up is a ratio
-measured in one invocation.
+(time step 0.5 x critical, a rebuild on the step after every break), with
+one change at a time up to the study's, and with ``--baseline BINARY``
+(repeatable) first on other engine builds at the cautious settings, so
+every speed-up is a ratio measured in one invocation.
 
 ``failcast-bench stability`` sweeps the time step of a small test rock up to
 and past the engine's guard (lifted where needed with ``dt_safety``), then
@@ -83,13 +83,16 @@ def cost_per_particle_step(segments: list[dict]) -> float:
     return 1e6 * core_seconds / particle_steps
 
 
-# a cautious time step and a rebuild on the step after every break, then the
-# study's run-time settings one at a time
-CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1)
+# a time step well inside the stable range, a neighbor rebuild on the step
+# after every break and the Hertz contact every build has, then one change at
+# a time up to the study's settings.  The deck leaves the bond conventions at
+# the engine's defaults: a baseline build runs its own.
+CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1, contact_model="hertz")
 SETTINGS_STEPS = [
-    ("cautious settings (dt 0.5 x critical, contact_delay 1)", CAUTIOUS_SETTINGS),
+    ("cautious settings (dt 0.5 x critical, contact_delay 1, Hertz contact)", CAUTIOUS_SETTINGS),
     ("time step 0.7 x critical", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7)),
-    ("study settings (also contact_delay 10)", Loading()),
+    ("contact_delay 10", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7, contact_delay=10)),
+    ("study settings (also the linear contact)", Loading()),
 ]
 
 

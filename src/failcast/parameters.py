@@ -13,6 +13,9 @@ from dataclasses import asdict, dataclass
 
 from failcast.schema import default
 
+# LIGGGHTS' normal contact model of unbonded pairs: BONDGRAN's linear spring
+# with ESyS-Particle's stiffness from E_b and nu_b, or Hertz with modulus E_b
+CONTACT_MODELS = {"linear": "hooke/cylinder", "hertz": "hertz"}
 
 @dataclass(frozen=True)
 class Sample:
@@ -82,6 +85,7 @@ class Loading:
     skin_fraction: float = _loading_default("skin_fraction")
     contact_delay: int = _loading_default("contact_delay")
     friction: float = _loading_default("friction")
+    contact_model: str = _loading_default("contact_model")
     platen_stiffness: float = _loading_default("platen_stiffness")
     restitution: float = _loading_default("restitution")
     bending_factor: float = _loading_default("bending_factor")
@@ -93,6 +97,9 @@ class Loading:
         for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
+        if self.contact_model not in CONTACT_MODELS:
+            raise ValueError(f"loading contact_model must be one of {sorted(CONTACT_MODELS)}, "
+                             f"got {self.contact_model!r}")
 
 
 def sample_of(geometry: dict, sample_settings: dict, seed: int | None = None) -> Sample:

@@ -40,7 +40,7 @@ from failcast.macro import (
     macro_properties,
     with_time_to_failure,
 )
-from failcast.parameters import Loading, MicroParameters, Sample
+from failcast.parameters import CONTACT_MODELS, Loading, MicroParameters, Sample
 from failcast.quantities import CHECKPOINT_COLUMNS
 from failcast.sanity import UnphysicalRun, check_run
 
@@ -89,11 +89,12 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "comm_cutoff": longest_bond + skin,
         "data_file": "sample.data",
         "skin": skin,
+        "contact_model": CONTACT_MODELS[loading.contact_model],
         "contact_E": micro.E_b, "contact_nu": micro.nu_b,
         "restitution": loading.restitution, "friction": loading.friction,
         "bending_factor": loading.bending_factor, "dt_safety": loading.dt_safety,
-        # left out at its default, so the deck also runs on builds without the
-        # keyword (a baseline binary of failcast-bench engine)
+        # a keyword at the engine's default is left out: a deck that needs no
+        # keyword also runs on a build without it (the engine benchmark's baselines)
         "bond_options": "" if loading.contact_delay == 1 else f"contact_delay {loading.contact_delay}",
         "platen_kn": platen_kn, "platen_kt": platen_kn / (2 * (1 + micro.nu_b)),
         "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,
