@@ -15,6 +15,9 @@ runs it without damping, at twenty times the loading rate and with extreme
 but legal bond parameters, and reports per case the relative change of E and
 UCS against a run at 0.25 x critical, or which check stopped the run: the
 engine's guard or the run's sanity check.
+
+``failcast-bench packing`` packs the config's rocks with the project's packer
+and with GenGeo and tabulates them side by side (``failcast.packing_bench``).
 """
 
 from __future__ import annotations
@@ -26,9 +29,12 @@ import re
 import sys
 from pathlib import Path
 
+from failcast import config as configuration
 from failcast import engine
 from failcast.atomic import write_text
 from failcast.macro import MacroError
+from failcast.packers import PACKERS
+from failcast.packing_bench import packing_benchmark
 from failcast.sanity import UnphysicalRun
 from failcast.simulation import Loading, MicroParameters, Sample, run_compression
 
@@ -157,20 +163,31 @@ def stability_benchmark(folder: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
-    parser.add_argument("benchmark", choices=["engine", "stability"])
+    parser.add_argument("benchmark", choices=["engine", "stability", "packing"])
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
                         help="another engine binary to run first, at the previous settings")
+    parser.add_argument("--config", type=Path, default=configuration.DEFAULT_CONFIG,
+                        help="packing: the config whose rocks, seed and GenGeo settings are used")
+    parser.add_argument("--rock", action="append", default=None,
+                        help="packing: only this rock (repeatable; default all)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="packing: the packing seed (default the config's sample.seed)")
+    parser.add_argument("--packer", action="append", choices=PACKERS, default=None,
+                        help="packing: only this packer (repeatable; default all, failcast first)")
     args = parser.parse_args(argv)
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":
         report = engine_benchmark(args.folder, args.baseline)
-    else:
+    elif args.benchmark == "stability":
         report = stability_benchmark(args.folder)
+    else:
+        report = packing_benchmark(args.folder, configuration.load(args.config), args.seed,
+                                   args.rock, tuple(args.packer or PACKERS))
     text = json.dumps(report, indent=2) + "\n"
     write_text(args.folder / "report.json", text)
-    sys.stdout.write(text)
+    sys.stdout.write(report["markdown"] + "\n" if args.benchmark == "packing" else text)
     return 0
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import yaml
 
+from failcast.packers import GenGeoSettings
 from failcast.simulation import Loading, MicroParameters, Sample
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -52,7 +53,8 @@ def sample_of(config: dict, rock_id: str, seed: int | None = None) -> Sample:
     geometry = config["rocks"][rock_id]["geometry"]
     sample = config["sample"]
     return Sample(**geometry, seed=sample["seed"] if seed is None else seed,
-                  gap_tolerance=sample["gap_tolerance"])
+                  gap_tolerance=sample["gap_tolerance"], packer=sample["packer"],
+                  gengeo=GenGeoSettings(**sample["gengeo"]))
 
 
 def micro_of(config: dict, rock_id: str, **overrides: float) -> MicroParameters:

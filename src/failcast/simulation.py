@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from failcast import engine, packing
+from failcast import engine, packers, packing
 from failcast.atomic import staged, write_text
 from failcast.deck import render, write_platen_stl
 from failcast.macro import macro_properties, with_time_to_failure
@@ -47,10 +47,15 @@ class Sample:
     density: float
     seed: int
     gap_tolerance: float = 0.05  # bond partners: surface gap <= tolerance * smaller radius
+    packer: str = "failcast"  # one of failcast.packers.PACKERS
+    gengeo: packers.GenGeoSettings = packers.GenGeoSettings()  # used by packer "gengeo"
 
     def __post_init__(self):
         if self.density <= 0:
             raise ValueError(f"density must be > 0, got {self.density}")
+        if self.packer not in packers.PACKERS:
+            raise ValueError(f"unknown packer {self.packer!r}; choose one of "
+                             f"{', '.join(packers.PACKERS)}")
 
     @property
     def cross_section(self) -> float:
@@ -121,8 +126,8 @@ class RunResult:
 
 def build_sample(sample: Sample, data_file: Path) -> dict:
     """Pack, bond and write the cylinder; return its statistics."""
-    packed = packing.pack_cylinder(sample.radius, sample.height, sample.r_min, sample.r_max,
-                                   sample.seed)
+    packed = packers.pack(sample.packer, sample.radius, sample.height, sample.r_min, sample.r_max,
+                          sample.seed, sample.gengeo)
     bonds = packing.find_bonds(packed, sample.gap_tolerance)
     packing.write_liggghts_data(data_file, packed, bonds, sample.density)
     degree = np.bincount(bonds.ravel(), minlength=len(packed.radii))

@@ -119,6 +119,21 @@ properties:
     properties:
       seed: {type: integer, minimum: 0, default: 1, description: "packing seed of a rock's reference sample"}
       gap_tolerance: {type: number, minimum: 0, default: 0.05, description: "bond partners: surface gap <= tolerance x smaller radius"}
+      packer:
+        description: "what packs the cylinders: 'failcast' (the project's packer, src/failcast/packing.py; seconds per rock) or 'gengeo' (GenGeo's InsertGenerator3D in a CylinderVol, the paper's packer, from Debian's python3-gengeo, installed on first use; about a minute per rock). Both give one packing per seed. See `failcast-bench packing` for their counts and radii side by side"
+        type: string
+        enum: [failcast, gengeo]
+        default: failcast
+      gengeo:
+        description: "GenGeo's settings (packer 'gengeo'); the defaults give particle counts within a few per cent of the paper's (README, 'Packing')"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          insert_fails: {type: integer, minimum: 1, default: 10000, description: "failed insertions in a row that end the packing (GenGeo's insertFails)"}
+          max_iterations: {type: integer, minimum: 1, default: 1000, description: "iterations of the sphere fit's simplex solver (GenGeo's maxIterations)"}
+          tolerance_mm: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "the sphere fit's precision and the overlap allowed (GenGeo's tolerance), in mm: GenGeo packs in millimetres"}
+          old_seeding: {type: boolean, default: true, description: "GenGeo's older lattice seeding (setOldSeeding: seed radii over the whole range, unjittered) rather than the newer (lower half of the range, jittered); GenGeo leaves the switch uninitialised, so it is always set"}
       geometry_override:
         description: "if given, every rock uses this cylinder and radius range (keeping its density): tiny samples for smoke tests"
         type: object

@@ -1,0 +1,130 @@
+"""The packers a sample can be made with: the project's own, and GenGeo (the paper's).
+
+``pack`` is the one entry point; ``sample.packer`` in the config names the packer.
+
+- ``failcast``: ``failcast.packing.pack_cylinder``, in this Python (seconds per rock).
+- ``gengeo``: GenGeo's ``InsertGenerator3D`` filling a ``CylinderVol``, the
+  packer ESyS-Particle users (and the paper) use.  Debian's ``python3-gengeo``
+  imports only under the system Python, so ``gengeo_script.py`` runs there
+  in a subprocess and hands back a JSON file; the package is installed with
+  apt-get on first use when missing (as root on Debian).  GenGeo's random
+  numbers come from the C library's ``rand()``, seeded here with ``srand(seed)``,
+  so a seed gives one packing.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from failcast.packing import Packing, pack_cylinder
+
+PACKERS = ("failcast", "gengeo")
+SYSTEM_PYTHON = Path("/usr/bin/python3")
+GENGEO_PACKAGE = "python3-gengeo"
+GENGEO_SCRIPT = Path(__file__).with_name("gengeo_script.py")
+APT_LOCK_TIMEOUT = 900  # s: other jobs may hold the apt lock
+C_SEED_LIMIT = 2**32  # srand takes an unsigned int
+
+
+class PackerError(RuntimeError):
+    """A packer is unknown, cannot be installed, or failed."""
+
+
+@dataclass(frozen=True)
+class GenGeoSettings:
+    """How GenGeo packs: its constructor's arguments and its lattice-seeding switch.
+
+    The defaults (the config schema's) give particle counts within a few per
+    cent of the paper's for its four rocks.
+    """
+
+    insert_fails: int = 10_000  # failed insertions in a row that end the packing
+    max_iterations: int = 1000  # iterations of the sphere fit's simplex solver
+    tolerance_mm: float = 1e-6  # the fit's precision and the allowed overlap, in mm
+    old_seeding: bool = True  # GenGeo's older lattice seeding: radii over the whole range
+
+    def __post_init__(self):
+        for name in ("insert_fails", "max_iterations", "tolerance_mm"):
+            if not getattr(self, name) > 0:
+                raise PackerError(f"GenGeo's {name} must be positive, got {getattr(self, name)!r}")
+
+    def arguments(self) -> list[str]:
+        flags = ["--insert-fails", str(self.insert_fails), "--max-iterations",
+                 str(self.max_iterations), "--tolerance", repr(self.tolerance_mm)]
+        return flags + (["--old-seeding"] if self.old_seeding else [])
+
+
+def gengeo_importable() -> bool:
+    """Whether the system Python can import GenGeo."""
+    if not SYSTEM_PYTHON.exists():
+        return False
+    probe = subprocess.run([str(SYSTEM_PYTHON), "-c", "import gengeo"], capture_output=True)
+    return probe.returncode == 0
+
+
+def ensure_gengeo() -> None:
+    """Install Debian's GenGeo for the system Python if it cannot import it yet."""
+    if gengeo_importable():
+        return
+    if os.geteuid() != 0 or shutil.which("apt-get") is None:
+        raise PackerError(f"packer 'gengeo' needs Debian's {GENGEO_PACKAGE} under {SYSTEM_PYTHON}; "
+                          f"install it with: apt-get install {GENGEO_PACKAGE}")
+    apt = ["apt-get", "-o", f"DPkg::Lock::Timeout={APT_LOCK_TIMEOUT}"]
+    environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    for command in (apt + ["update", "-q"], apt + ["install", "-y", "-q", GENGEO_PACKAGE]):
+        result = subprocess.run(command, capture_output=True, text=True, env=environment)
+        if result.returncode != 0:
+            raise PackerError(f"installing {GENGEO_PACKAGE} failed: {' '.join(command)} exited "
+                              f"{result.returncode}:\n{result.stderr[-2000:]}")
+    if not gengeo_importable():
+        raise PackerError(f"{GENGEO_PACKAGE} is installed but {SYSTEM_PYTHON} cannot import gengeo")
+
+
+def pack_with_gengeo(cylinder_radius: float, height: float, r_min: float, r_max: float,
+                     seed: int, settings: GenGeoSettings = GenGeoSettings()) -> Packing:
+    """Pack the cylinder 0 <= z <= height with GenGeo (SI units; radii in [r_min, r_max]).
+
+    The result depends only on the arguments (and GenGeo's build).
+    """
+    if not 0 <= seed < C_SEED_LIMIT:
+        raise PackerError(f"GenGeo's seed must lie in [0, 2^32), got {seed}")
+    if not 0 < r_min <= r_max:
+        raise PackerError(f"GenGeo needs 0 < r_min <= r_max, got r_min {r_min}, r_max {r_max}")
+    ensure_gengeo()
+    with tempfile.TemporaryDirectory(prefix="failcast-gengeo-") as scratch:
+        out = Path(scratch) / "packing.json"
+        command = [str(SYSTEM_PYTHON), str(GENGEO_SCRIPT), "--radius", repr(cylinder_radius),
+                   "--height", repr(height), "--r-min", repr(r_min), "--r-max", repr(r_max),
+                   "--seed", str(seed), *settings.arguments(), "--out", str(out)]
+        result = subprocess.run(command, capture_output=True, text=True)
+        if result.returncode != 0 or not out.exists():
+            raise PackerError(f"GenGeo packing failed ({result.returncode}): {' '.join(command)}\n"
+                              f"{result.stderr[-2000:]}")
+        record = json.loads(out.read_text())
+    positions = np.array(record["positions"], dtype=float).reshape(-1, 3)
+    if not len(positions):
+        raise PackerError(f"GenGeo packed no sphere into a cylinder of radius {cylinder_radius} m "
+                          f"and height {height} m with radii {r_min}-{r_max} m")
+    return Packing(positions, np.array(record["radii"], dtype=float), float(cylinder_radius),
+                   float(height))
+
+
+def pack(packer: str, cylinder_radius: float, height: float, r_min: float, r_max: float,
+         seed: int, gengeo: GenGeoSettings = GenGeoSettings()) -> Packing:
+    """Pack the cylinder with the named packer (one of ``PACKERS``), in SI units.
+
+    ``gengeo`` is used by the GenGeo packer only.
+    """
+    if packer == "failcast":
+        return pack_cylinder(cylinder_radius, height, r_min, r_max, seed)
+    if packer == "gengeo":
+        return pack_with_gengeo(cylinder_radius, height, r_min, r_max, seed, gengeo)
+    raise PackerError(f"unknown packer {packer!r}; choose one of {', '.join(PACKERS)}")
