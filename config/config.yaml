@@ -103,6 +103,11 @@ calibration:
 sample:
   seed: 1
   gap_tolerance: 0.05
+  # GenGeo, the paper's packer, at settings whose counts come within a few per cent
+  # of the paper's; the project's own packer makes 12-17 % fewer, larger grains
+  # (README, "Packing"; `failcast-bench packing`)
+  packer: gengeo
+  gengeo: {insert_fails: 10000, max_iterations: 1000, tolerance_mm: 1.0e-6, old_seeding: true}
 
 loading:
   platen_speed: 0.1

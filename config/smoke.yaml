@@ -4,6 +4,7 @@
 sample:
   seed: 1
   gap_tolerance: 0.05
+  packer: failcast   # tiny samples: the project's packer, in-process and under a second
   geometry_override: {radius: 1.5e-3, height: 6.0e-3, r_min: 0.3e-3, r_max: 0.6e-3}
 study:
   training_runs: 4

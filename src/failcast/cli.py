@@ -14,6 +14,7 @@ from pathlib import Path
 from failcast import config as configuration
 from failcast.engine import EngineError
 from failcast.macro import MacroError
+from failcast.packers import PackerError
 from failcast.sanity import UnphysicalRun
 from failcast.simulation import run_compression
 
@@ -46,7 +47,8 @@ def main(argv: list[str] | None = None) -> int:
                                  configuration.micro_of(config, args.rock, **overrides),
                                  configuration.loading_of(config, particle_dumps=args.dumps),
                                  ranks=args.ranks)
-    except (configuration.ConfigError, EngineError, MacroError, UnphysicalRun, ValueError) as error:
+    except (configuration.ConfigError, EngineError, MacroError, PackerError, UnphysicalRun,
+            ValueError) as error:
         print(f"failcast-rock: {error}", file=sys.stderr)
         return 1
     for key, fmt in SHOWN:

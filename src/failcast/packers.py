@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import shutil
@@ -79,11 +80,16 @@ def ensure_gengeo() -> None:
                           f"install it with: apt-get install {GENGEO_PACKAGE}")
     apt = ["apt-get", "-o", f"DPkg::Lock::Timeout={APT_LOCK_TIMEOUT}"]
     environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-    for command in (apt + ["update", "-q"], apt + ["install", "-y", "-q", GENGEO_PACKAGE]):
-        result = subprocess.run(command, capture_output=True, text=True, env=environment)
-        if result.returncode != 0:
-            raise PackerError(f"installing {GENGEO_PACKAGE} failed: {' '.join(command)} exited "
-                              f"{result.returncode}:\n{result.stderr[-2000:]}")
+    # parallel jobs of one workflow may all get here: one installs, the others wait
+    with open(Path(tempfile.gettempdir()) / "failcast-gengeo-install.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if gengeo_importable():
+            return
+        for command in (apt + ["update", "-q"], apt + ["install", "-y", "-q", GENGEO_PACKAGE]):
+            result = subprocess.run(command, capture_output=True, text=True, env=environment)
+            if result.returncode != 0:
+                raise PackerError(f"installing {GENGEO_PACKAGE} failed: {' '.join(command)} "
+                                  f"exited {result.returncode}:\n{result.stderr[-2000:]}")
     if not gengeo_importable():
         raise PackerError(f"{GENGEO_PACKAGE} is installed but {SYSTEM_PYTHON} cannot import gengeo")
 

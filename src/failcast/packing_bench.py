@@ -6,8 +6,10 @@ per packer the particle count beside the paper's, the solid fraction, the
 coordination number (bonds per particle by the project's bond rule,
 ``failcast.packing.find_bonds`` with ``sample.gap_tolerance``), the radius
 distribution (quantiles, and counts in equal bins from r_min to r_max), the
-largest overlap and the wall time of the packing, with GenGeo's time as a
-ratio to the project packer's from the same invocation.  GenGeo packs with
+largest overlap, and the wall and CPU time of the packing (CPU time, the
+process's and its subprocesses', barely depends on what else the machine
+runs), with GenGeo's CPU time as a ratio to the project packer's from the
+same invocation.  GenGeo packs with
 the config's ``sample.gengeo`` settings, recorded in the table.
 
 Outputs (written atomically): ``packing.md`` and ``packing.csv`` (the
@@ -17,6 +19,7 @@ share of the solid volume per radius bin, for both packers).
 
 from __future__ import annotations
 
+import resource
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -75,6 +78,12 @@ def wall_excess(packing: Packing) -> float:
                      np.max(packing.radii - z), np.max(z + packing.radii) - packing.height))
 
 
+def cpu_seconds() -> float:
+    """CPU time of this process and of its finished children (s): a subprocess's work counts."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
+
+
 def packing_statistics(packing: Packing, gap_tolerance: float) -> dict:
     """Count, solid fraction, coordination number, radii and how clean the packing is."""
     radii = packing.radii
@@ -100,12 +109,13 @@ def compare_packers(cylinders: list[Cylinder], seed: int, gap_tolerance: float,
     """
     rows, packings = [], {}
     for cylinder in cylinders:
-        times = {}
+        times, cpu_times = {}, {}
         for packer in packer_names:
-            start = time.perf_counter()
+            start, cpu_start = time.perf_counter(), cpu_seconds()
             packed = packers.pack(packer, cylinder.radius, cylinder.height, cylinder.r_min,
                                   cylinder.r_max, seed, gengeo)
             times[packer] = time.perf_counter() - start
+            cpu_times[packer] = cpu_seconds() - cpu_start
             packings[cylinder.rock, packer] = packed
             stats = packing_statistics(packed, gap_tolerance)
             paper = cylinder.paper_particles
@@ -130,7 +140,9 @@ def compare_packers(cylinders: list[Cylinder], seed: int, gap_tolerance: float,
                 "max overlap / smaller radius": f"{stats['max_overlap']:.1e}",
                 "reach past the wall (mm)": f"{stats['wall_excess'] / MILLIMETRE:.1e}",
                 "time (s)": round(times[packer], 2),
-                f"time / {packer_names[0]}'s": round(times[packer] / times[packer_names[0]], 2),
+                "CPU time (s)": round(cpu_times[packer], 2),
+                f"CPU time / {packer_names[0]}'s": round(cpu_times[packer]
+                                                         / cpu_times[packer_names[0]], 2),
             })
     return pd.DataFrame(rows), packings
 
@@ -149,10 +161,10 @@ def radii_figure(cylinders: list[Cylinder], packings: dict, path: Path) -> Path:
             counts = radius_histogram(radii, cylinder.r_min, cylinder.r_max)
             volume = radius_histogram(radii, cylinder.r_min, cylinder.r_max, weights=radii**3)
             axes[0][column].stairs(counts, edges, color=colour, lw=1.5,
-                                   label=f"{packer}: {len(radii)}")
+                                   label=f"{packer}: {len(radii)} particles")
             axes[1][column].stairs(volume / volume.sum(), edges, color=colour, lw=1.5, label=packer)
-        paper = f", paper {cylinder.paper_particles}" if cylinder.paper_particles else ""
-        axes[0][column].set_title(f"{cylinder.rock} (particles{paper})", fontsize=9)
+        paper = f" (paper: {cylinder.paper_particles} particles)" if cylinder.paper_particles else ""
+        axes[0][column].set_title(f"{cylinder.rock}{paper}", fontsize=9)
         axes[0][column].set_yscale("log")
         axes[0][column].set_ylabel("particles per bin")
         axes[1][column].set_ylabel("share of solid volume")
