@@ -147,6 +147,7 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
                                                              "r_max", "density")},
         "significant_change": {"c_b": 1.3}, "laboratory": {}}}
     del config["rocks"]["tiny"]["micro"]["damping"]
+    config["sample"]["packer"] = SMALL_CYLINDER.packer  # the test rock's sample, as packed
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     assert rock_cli(["tiny", "--config", str(path), "--out", str(tmp_path / "run"),
