@@ -188,6 +188,7 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
     # a rock without laboratory ranges: nothing to calibrate to, nor the benchmark's rock1
     config["calibration"]["enabled"] = False
     config["benchmark"]["rock"] = "tiny"
+    config["sample"]["packer"] = SMALL_CYLINDER.packer  # the test rock's sample, as packed
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     assert rock_cli(["tiny", "--config", str(path), "--out", str(tmp_path / "run"),

@@ -14,6 +14,7 @@ from pathlib import Path
 from failcast import config as configuration
 from failcast.engine import EngineError
 from failcast.macro import MacroError
+from failcast.packers import PackerError
 from failcast.parameters import run_parameters
 from failcast.sanity import UnphysicalRun
 from failcast.simulation import run_compression
@@ -48,7 +49,8 @@ def main(argv: list[str] | None = None) -> int:
                                                 config["loading"], {**rock["micro"], **overrides},
                                                 args.seed, particle_dumps=args.dumps)
         result = run_compression(args.out, sample, micro, loading, ranks=args.ranks)
-    except (configuration.ConfigError, EngineError, MacroError, UnphysicalRun, ValueError) as error:
+    except (configuration.ConfigError, EngineError, MacroError, PackerError, UnphysicalRun,
+            ValueError) as error:
         print(f"failcast-rock: {error}", file=sys.stderr)
         return 1
     for key, fmt in SHOWN:

@@ -17,9 +17,33 @@ from failcast.schema import default
 # with ESyS-Particle's stiffness from E_b and nu_b, or Hertz with modulus E_b
 CONTACT_MODELS = {"linear": "hooke/cylinder", "hertz": "hertz"}
 
+# what packs a sample: the project's packer (failcast.packing) or GenGeo's
+PACKERS = ("failcast", "gengeo")
+
+
+def _gengeo_default(key: str):
+    return default("sample.gengeo", key)
+
+
+@dataclass(frozen=True)
+class GenGeoSettings:
+    """How GenGeo packs (packer ``gengeo``): its constructor's arguments and its
+    lattice-seeding switch (the config's ``sample.gengeo``)."""
+
+    insert_fails: int = _gengeo_default("insert_fails")  # failed insertions that end it
+    max_iterations: int = _gengeo_default("max_iterations")  # of the sphere fit's solver
+    tolerance_mm: float = _gengeo_default("tolerance_mm")  # fit precision, allowed overlap (mm)
+    old_seeding: bool = _gengeo_default("old_seeding")  # radii over the whole range
+
+    def __post_init__(self):
+        for name in ("insert_fails", "max_iterations", "tolerance_mm"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"GenGeo's {name} must be positive, got {getattr(self, name)!r}")
+
+
 @dataclass(frozen=True)
 class Sample:
-    """A bonded cylinder's geometry and material (SI)."""
+    """A bonded cylinder's geometry and material (SI), and how it is packed."""
 
     radius: float
     height: float
@@ -29,10 +53,14 @@ class Sample:
     seed: int
     # bond partners: surface gap <= tolerance * smaller radius
     gap_tolerance: float = default("sample", "gap_tolerance")
+    packer: str = default("sample", "packer")
+    gengeo: GenGeoSettings = GenGeoSettings()  # used by packer "gengeo"
 
     def __post_init__(self):
         if self.density <= 0:
             raise ValueError(f"density must be > 0, got {self.density}")
+        if self.packer not in PACKERS:
+            raise ValueError(f"unknown packer {self.packer!r}; choose one of {', '.join(PACKERS)}")
 
     @property
     def cross_section(self) -> float:
@@ -106,7 +134,8 @@ def sample_of(geometry: dict, sample_settings: dict, seed: int | None = None) ->
     """A rock's sample from its ``geometry`` and the config's ``sample`` section;
     ``seed`` replaces the section's packing seed."""
     return Sample(**geometry, seed=sample_settings["seed"] if seed is None else seed,
-                  gap_tolerance=sample_settings["gap_tolerance"])
+                  gap_tolerance=sample_settings["gap_tolerance"], packer=sample_settings["packer"],
+                  gengeo=GenGeoSettings(**sample_settings["gengeo"]))
 
 
 def micro_of(micro: dict, loading_settings: dict) -> MicroParameters:

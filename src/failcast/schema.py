@@ -24,9 +24,13 @@ def schema() -> dict:
 
 
 def defaults(section: str) -> dict:
-    """Key -> default of one section: a top-level key (``loading``) or a definition (``micro``)."""
+    """Key -> default of one section: a top-level key (``loading``), a nested one
+    (``sample.gengeo``) or a definition (``micro``)."""
     document = schema()
-    node = document["properties"].get(section) or document["definitions"][section]
+    first, *rest = section.split(".")
+    node = document["properties"].get(first) or document["definitions"][first]
+    for key in rest:
+        node = node["properties"][key]
     return {key: spec["default"] for key, spec in node["properties"].items() if "default" in spec}
 
 

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from failcast import engine, packing
+from failcast import engine, packers, packing
 from failcast.atomic import write_parquet, write_text
 from failcast.datafile import read_data_file
 from failcast.deck import render, write_platen_stl
@@ -53,9 +53,9 @@ class RunResult:
 
 
 def pack_sample(sample: Sample, data_file: Path) -> None:
-    """Pack and bond the cylinder; write it as a LIGGGHTS data file."""
-    packed = packing.pack_cylinder(sample.radius, sample.height, sample.r_min, sample.r_max,
-                                   sample.seed)
+    """Pack (with the sample's packer) and bond the cylinder; write it as a LIGGGHTS data file."""
+    packed = packers.pack(sample.packer, sample.radius, sample.height, sample.r_min, sample.r_max,
+                          sample.seed, sample.gengeo)
     bonds = packing.find_bonds(packed, sample.gap_tolerance)
     packing.write_liggghts_data(data_file, packed, bonds, sample.density)
 
