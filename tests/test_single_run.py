@@ -108,15 +108,15 @@ def synthetic_checkpoints(burst_at, peak_at, n=20):
                          "lateral_strain": 0.2 * strain, "broken_bonds": broken})
 
 
-def test_failure_is_the_largest_breaking_burst_at_or_after_the_peak():
+def test_the_legacy_failure_is_the_largest_breaking_burst_at_or_after_the_peak():
     table = synthetic_checkpoints(burst_at=12, peak_at=10)
-    assert failure_index(table) == 12
+    assert failure_index(table, "most_breaks") == 12
     macro = macro_properties(table)
     assert macro.failure_step == 13000 and macro.peak_step == 11000
     assert macro.youngs_modulus == pytest.approx(1e10)
     assert macro.poisson_ratio == pytest.approx(0.2)
     # a burst before the peak is damage, not the main crack
-    assert failure_index(synthetic_checkpoints(burst_at=4, peak_at=10)) >= 10
+    assert failure_index(synthetic_checkpoints(burst_at=4, peak_at=10), "most_breaks") >= 10
 
 
 def test_a_run_that_never_fails_is_reported():

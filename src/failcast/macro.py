@@ -10,9 +10,10 @@ Definitions (stated once, used everywhere):
 - Poisson's ratio: the slope of lateral strain (expansion positive) against
   axial strain (compression positive)
   over the same checkpoints.
-- failure time (the main crack): the time of the checkpoint, at or after the
-  peak, that closes the interval with the most bonds broken; time to failure
-  of a checkpoint is failure time minus its time (negative after failure).
+- failure time (the main crack): one of ``FAILURE_DEFINITIONS`` (below),
+  ``DEFAULT_FAILURE`` unless the learning config names another; time to
+  failure of a checkpoint is failure time minus its time (negative after
+  failure).
 """
 
 from __future__ import annotations
@@ -53,11 +54,62 @@ def _linear_part(checkpoints: pd.DataFrame, peak_index: int, ucs: float) -> pd.D
     return window
 
 
-def failure_index(checkpoints: pd.DataFrame) -> int:
-    """Position of the main crack: most bonds broken in one interval, at or after the peak."""
-    peak = int(np.argmax(checkpoints.stress.to_numpy()))
-    broken_per_interval = np.diff(checkpoints.broken_bonds.to_numpy(), prepend=0.0)
-    return peak + int(np.argmax(broken_per_interval[peak:]))
+# What "the time of the main crack" is taken to be.  A checkpoint only says
+# what happened by its step, so an event between two checkpoints is placed
+# where the definition interpolates it.
+FAILURE_DEFINITIONS = {
+    "most_breaks": "the checkpoint, at or after the peak, closing the interval with the most "
+                   "bonds broken (fragile: a burst split between two intervals, or one after "
+                   "the stop, moves it by an interval)",
+    "peak": "the checkpoint of the peak stress (the UCS)",
+    "largest_drop": "the middle of the interval, at or after the peak, with the largest "
+                    "stress drop",
+    "stress_below_90": "the first time after the peak that the stress falls below 90 % of it, "
+                       "interpolated linearly between checkpoints",
+    "stress_below_80": "the first time after the peak that the stress falls below 80 % of it, "
+                       "interpolated linearly between checkpoints",
+}
+DEFAULT_FAILURE = "stress_below_80"
+
+
+def failure_time(checkpoints: pd.DataFrame, definition: str = DEFAULT_FAILURE) -> float:
+    """The time of the main crack (s) under ``definition`` (a key of FAILURE_DEFINITIONS).
+
+    Raises
+    ------
+    MacroError
+        The run never reaches the event (a stress level not crossed before the stop).
+    """
+    if definition not in FAILURE_DEFINITIONS:
+        raise ValueError(f"unknown failure definition {definition!r}; choose one of "
+                         f"{list(FAILURE_DEFINITIONS)}")
+    stress = checkpoints.stress.to_numpy(dtype=float)
+    time = checkpoints.time.to_numpy(dtype=float)
+    peak = int(np.argmax(stress))
+    if definition == "peak":
+        return float(time[peak])
+    if definition == "most_breaks":
+        broken_per_interval = np.diff(checkpoints.broken_bonds.to_numpy(dtype=float), prepend=0.0)
+        return float(time[peak + int(np.argmax(broken_per_interval[peak:]))])
+    if definition == "largest_drop":
+        if peak == len(stress) - 1:
+            raise MacroError("no checkpoint after the peak: no stress drop to place failure at")
+        after = peak + int(np.argmax(-np.diff(stress[peak:]))) + 1  # closes the largest drop
+        return float(0.5 * (time[after - 1] + time[after]))
+    level = int(definition.rsplit("_", 1)[1]) / 100 * stress[peak]
+    below = np.flatnonzero(stress[peak:] < level)
+    if not len(below):
+        raise MacroError(f"the stress never fell below {definition.rsplit('_', 1)[1]} % of its "
+                         "peak before the run stopped: lower the stop fraction")
+    after = peak + int(below[0])
+    share = (stress[after - 1] - level) / (stress[after - 1] - stress[after])
+    return float(time[after - 1] + share * (time[after] - time[after - 1]))
+
+
+def failure_index(checkpoints: pd.DataFrame, definition: str = DEFAULT_FAILURE) -> int:
+    """Position of the first checkpoint at or after the main crack."""
+    time = checkpoints.time.to_numpy(dtype=float)
+    return int(np.searchsorted(time, failure_time(checkpoints, definition) * (1 - 1e-12)))
 
 
 def macro_properties(checkpoints: pd.DataFrame) -> MacroProperties:
@@ -76,7 +128,7 @@ def macro_properties(checkpoints: pd.DataFrame) -> MacroProperties:
     return MacroProperties(
         youngs_modulus=float(youngs), ucs=ucs, poisson_ratio=float(poisson),
         critical_strain=float(checkpoints.strain.iloc[peak]),
-        failure_time=float(checkpoints.time.iloc[failure]),
+        failure_time=failure_time(checkpoints),
         failure_step=int(checkpoints.step.iloc[failure]), peak_step=int(checkpoints.step.iloc[peak]))
 
 
