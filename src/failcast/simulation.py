@@ -83,6 +83,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "top_stl": "top.stl", "bottom_stl": "bottom.stl",
         "height": sample.height, "cross_section": sample.cross_section,
         "checkpoint_every": loading.checkpoint_every, "dt_fraction": loading.dt_fraction,
+        **window_sampling(loading.checkpoint_every),
         "platen_speed": loading.platen_speed, "ramp_steps": loading.ramp_steps,
         "checkpoint_file": "checkpoints.txt",
         "final_state": _final_state_commands(loading.particle_dumps),
@@ -92,6 +93,16 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
     deck = folder / "in.compression"
     write_text(deck, render("compression.in", parameters))
     return deck
+
+
+WINDOW_SAMPLES = 100  # samples of the window statistics per checkpoint interval
+
+
+def window_sampling(checkpoint_every: int) -> dict:
+    """Every how many steps, and how often, the window statistics sample a checkpoint
+    interval: WINDOW_SAMPLES times when it divides the interval, else every step."""
+    every = checkpoint_every // WINDOW_SAMPLES if checkpoint_every % WINDOW_SAMPLES == 0 else 1
+    return {"window_every": every, "window_samples": checkpoint_every // every}
 
 
 def _final_state_commands(wanted: bool) -> str:
