@@ -121,6 +121,10 @@ learning:
   grid: {n_estimators: [100, 300], max_depth: [null, 10, 20], min_samples_leaf: [1, 2, 4]}
   seed: 0
   shap_samples: 1000
+  repeats: 10             # seeded 80/20 splits: mean ± std of the test-set scores
+  failure: stress_below_80  # results/tables/failure_definitions.md; README "Failure"
+  rows: until_failure     # the paper predicts until failure
+  coverage: 0.9           # nominal coverage of the prediction intervals
 
 # `snakemake --cores 2 benchmark`: run time against error (not part of the study)
 benchmark:

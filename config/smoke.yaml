@@ -25,6 +25,7 @@ learning:
   grid: {n_estimators: [20], max_depth: [null, 8], min_samples_leaf: [1]}
   seed: 0
   shap_samples: 200
+  repeats: 3   # the study's 10 give the spread; 3 exercise it
 
 # `snakemake --profile profiles/smoke benchmark`: one value per knob on two
 # packings, to exercise the target; far too small to recommend anything

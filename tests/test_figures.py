@@ -49,6 +49,7 @@ def test_predicted_vs_actual_figure(tmp_path, models):
 
 
 def test_shap_figure(tmp_path, models, training):
+    """Features carry their role: ours compress along z."""
     shap_by_target = {m.target: learning.shap_values(m, training, TINY)
                       for m in models if m.protocol == "random"}
     path = figures.shap_figure(shap_by_target, tmp_path / "shap.png")
@@ -58,12 +59,26 @@ def test_shap_figure(tmp_path, models, training):
 @pytest.mark.parametrize("target", list(learning.TARGETS))
 def test_verification_figure(tmp_path, models, target):
     verification = synthetic_runs(n_runs=8, n_checkpoints=40, seed=7, split="verification")
-    with_predictions = learning.add_predictions(models, verification, protocol="random")
-    path = figures.verification_figure(with_predictions, target, tmp_path / f"verification_{target}.png")
+    predicted = learning.predictions([m for m in models if m.protocol == "random"], verification)
+    path = figures.verification_figure(predicted, target, tmp_path / f"verification_{target}.png",
+                                       "trained on 10 synthetic runs")
     assert_single_png(path, tmp_path)
     first = path.read_bytes()
-    figures.verification_figure(with_predictions, target, path)  # overwrite in place
+    figures.verification_figure(predicted, target, path, "trained on 10 synthetic runs")
     assert_single_png(path, tmp_path)
     assert path.read_bytes() == first  # same input, same picture
-    with pytest.raises(ValueError, match=f"predicted_{target}"):
-        figures.verification_figure(verification, target, tmp_path / "missing.png")
+    with pytest.raises(ValueError, match="lower"):
+        figures.verification_figure(predicted.drop(columns=["lower"]), target,
+                                    tmp_path / "missing.png", "x")
+    with pytest.raises(ValueError, match="several models"):
+        figures.verification_figure(learning.predictions(models, verification), target,
+                                    tmp_path / "mixed.png", "x")
+
+
+def test_moving_window_figure(tmp_path, training):
+    run = training[training.run == training.run.iloc[0]]
+    window = run.assign(vz_std_window=run.vz_std.rolling(2, min_periods=1).mean())
+    path = figures.moving_window_figure(window, "rock1_train00", tmp_path / "moving_window.png")
+    assert_single_png(path, tmp_path)
+    with pytest.raises(ValueError, match="vz_std_window"):
+        figures.moving_window_figure(run, "rock1_train00", tmp_path / "x.png")

@@ -13,7 +13,8 @@ from failcast.learning import LearningSettings
 from failcast.quantities import FEATURES
 
 TINY = LearningSettings(folds=3, grid={"n_estimators": [20], "max_depth": [None, 5],
-                                       "min_samples_leaf": [1]}, seed=0, shap_samples=300, n_jobs=1)
+                                       "min_samples_leaf": [1]}, seed=0, shap_samples=300, n_jobs=1,
+                        repeats=3, rows="all")
 STEP_TIME = 1e-8  # s per time step
 RUN_NAMES = {"training": "train", "verification": "test"}
 
@@ -53,7 +54,7 @@ def synthetic_runs(n_runs: int = 12, n_checkpoints: int = 60, seed: int = 0,
             "run": f"{rock}_{RUN_NAMES[split]}{r:02d}", "rock": rock, "split": split,
             "step": step, "time": time, "strain": strain, "stress": stress, **columns,
             "time_to_failure": failure_time - time}))
-    return learning.add_targets(pd.concat(frames, ignore_index=True))
+    return learning.add_targets(pd.concat(frames, ignore_index=True), learning.TARGETS)
 
 
 def runs_at(df: pd.DataFrame, positions) -> set:
@@ -86,7 +87,7 @@ def test_the_deck_prints_the_checkpoint_columns_the_features_come_from():
 
 def test_targets_are_in_the_papers_units(data):
     raw = data.drop(columns=list(learning.TARGETS))
-    with_targets = learning.add_targets(raw)
+    with_targets = learning.add_targets(raw, learning.TARGETS)
     np.testing.assert_allclose(with_targets["axial_stress"], raw["stress"] / 1e6)
     np.testing.assert_allclose(with_targets["time_to_failure_ms"], raw["time_to_failure"] * 1e3)
     assert "axial_stress" not in raw  # a copy, the input is left alone
@@ -97,10 +98,11 @@ def test_targets_are_in_the_papers_units(data):
 @pytest.mark.parametrize("protocol", learning.PROTOCOLS)
 def test_a_feature_that_sets_the_target_is_learnt(models, protocol):
     model = models["axial_stress"][protocol]
-    assert model.holdout_metrics["r2"] > 0.9
-    assert model.cv_metrics["r2"][0] > 0.9
+    assert model.test_metrics["r2"][0] > 0.9
+    assert model.cv_metrics("group_kfold")["r2"][0] > 0.9
     assert set(model.best_params) == {"n_estimators", "max_depth", "min_samples_leaf"}
-    assert len(model.cv_scores["r2"]) == TINY.folds
+    assert len(model.test_scores) == TINY.repeats
+    assert all(len(model.cv_scores[kind]["r2"]) == TINY.folds for kind in learning.CV_KINDS)
 
 
 def test_shap_puts_the_determining_feature_first(models, data):
@@ -118,35 +120,64 @@ def test_shap_puts_the_determining_feature_first(models, data):
     assert importance.is_monotonic_decreasing
 
 
-# ---------------------------------------------------------------- the splits
+# ---------------------------------------------------------------- scores
+
+def test_repeated_split_scores_match_a_hand_computation(data, models):
+    from sklearn.ensemble import RandomForestRegressor
+    from sklearn.model_selection import train_test_split
+
+    model = models["axial_stress"]["random"]
+    by_hand = []
+    for repeat in range(TINY.repeats):
+        train, test = train_test_split(np.arange(len(data)), test_size=0.2, random_state=repeat,
+                                       shuffle=True)
+        train = np.sort(train)  # the split keeps rows in their order
+        forest = RandomForestRegressor(**model.best_params, random_state=TINY.seed, n_jobs=1)
+        forest.fit(data.iloc[train][FEATURES], data.iloc[train]["axial_stress"])
+        actual = data.iloc[test]["axial_stress"].to_numpy()
+        residual = actual - forest.predict(data.iloc[test][FEATURES])
+        by_hand.append(1 - np.sum(residual ** 2) / np.sum((actual - actual.mean()) ** 2))
+    row = learning.metrics_table(model).iloc[0]
+    assert row.test_r2_mean == pytest.approx(sum(by_hand) / len(by_hand))
+    mean = sum(by_hand) / len(by_hand)
+    assert row.test_r2_std == pytest.approx((sum((r - mean) ** 2 for r in by_hand)
+                                             / (len(by_hand) - 1)) ** 0.5)
+    assert row.repeats == TINY.repeats
+
+
+def test_cross_validation_is_reported_apart_shuffled_unshuffled_and_grouped(data, models):
+    table = learning.cross_validation_table(models)
+    assert set(table["cross validation"]) == set(learning.CV_KINDS)
+    assert len(table) == len(learning.TARGETS) * len(learning.PROTOCOLS) * len(learning.CV_KINDS)
+    unshuffled = learning.cv_folds(data, "kfold_unshuffled", TINY)
+    for _, validate in unshuffled:  # contiguous blocks of rows, as scikit-learn's default
+        assert (np.diff(validate) == 1).all()
+    shuffled = learning.cv_folds(data, "kfold_shuffled", TINY)
+    assert not (np.diff(shuffled[0][1]) == 1).all()
+    assert not set(learning.metrics_table(models).columns) & set(table.columns) - {
+        "features", "target", "protocol"}
+
 
 def test_grouped_split_keeps_runs_whole(data, models):
     train, holdout = learning.holdout_split(data, "grouped", TINY)
     assert len(train) + len(holdout) == len(data)
     assert not runs_at(data, train) & runs_at(data, holdout)
     assert len(runs_at(data, holdout)) == 3  # ceil(0.2 * 12) runs
-    training_part = data.iloc[train].reset_index(drop=True)
-    folds = learning.cv_folds(training_part, "grouped", TINY)
+    folds = learning.cv_folds(data, "grouped", TINY)
     assert len(folds) == TINY.folds
     validated = np.concatenate([val for _, val in folds])
-    assert sorted(validated) == list(range(len(training_part)))
+    assert sorted(validated) == list(range(len(data)))
     for fit, val in folds:
-        assert not runs_at(training_part, fit) & runs_at(training_part, val)
+        assert not runs_at(data, fit) & runs_at(data, val)
     for target in learning.TARGETS:
-        model = models[target]["grouped"]
-        assert not set(model.train_runs) & set(model.holdout_runs)
-        assert set(model.holdout["run"]) == set(model.holdout_runs)
+        assert (models[target]["grouped"].test_scores.shared_runs == 0).all()
 
 
 def test_random_split_mixes_runs(data, models):
     train, holdout = learning.holdout_split(data, "random", TINY)
     assert len(runs_at(data, train) & runs_at(data, holdout)) == data["run"].nunique()
     assert len(holdout) == int(np.ceil(0.2 * len(data)))
-    training_part = data.iloc[train].reset_index(drop=True)
-    for fit, val in learning.cv_folds(training_part, "random", TINY):
-        assert runs_at(training_part, fit) & runs_at(training_part, val)
-    model = models["axial_stress"]["random"]
-    assert set(model.train_runs) & set(model.holdout_runs)
+    assert (models["axial_stress"]["random"].test_scores.shared_runs > 0).all()
 
 
 def test_random_split_flatters_a_per_run_offset():
@@ -154,85 +185,106 @@ def test_random_split_flatters_a_per_run_offset():
     data = synthetic_runs(kind="offset", seed=3)
     random = learning.train_and_score(data, "axial_stress", "random", TINY)
     grouped = learning.train_and_score(data, "axial_stress", "grouped", TINY)
-    assert random.holdout_metrics["r2"] > 0.9
-    assert random.cv_metrics["r2"][0] > 0.9
-    assert grouped.holdout_metrics["r2"] < 0.3
-    assert grouped.cv_metrics["r2"][0] < 0.3
+    assert random.test_metrics["r2"][0] > 0.9
+    assert grouped.test_metrics["r2"][0] < 0.3
+    assert grouped.cv_metrics("group_kfold")["r2"][0] < 0.3
+    assert random.cv_metrics("kfold_shuffled")["r2"][0] > 0.9
     table = learning.metrics_table([random, grouped]).set_index("protocol")
-    assert table.loc["random", "cv_r2_mean"] - table.loc["grouped", "cv_r2_mean"] > 0.6
+    assert table.loc["random", "test_r2_mean"] - table.loc["grouped", "test_r2_mean"] > 0.6
     assert table.loc["random", "shared_runs"] > 0 and table.loc["grouped", "shared_runs"] == 0
 
 
-# ---------------------------------------------------------------- determinism and tables
+def test_only_rows_until_failure_are_learnt_unless_asked(data):
+    settings = LearningSettings(**{**TINY.__dict__, "rows": "until_failure"})
+    model = learning.train_and_score(data, "time_to_failure_ms", "grouped", settings)
+    assert model.train_rows == int((data.time_to_failure >= 0).sum()) < len(data)
+    assert (model.holdout.actual >= 0).all()
+
+
+# ---------------------------------------------------------------- determinism and the refit
 
 def test_training_twice_gives_identical_models(data, models):
     again = learning.train_and_score(data, "time_to_failure_ms", "grouped", TINY)
     first = models["time_to_failure_ms"]["grouped"]
-    np.testing.assert_array_equal(again.holdout["predicted"], first.holdout["predicted"])
+    pd.testing.assert_frame_equal(again.test_scores, first.test_scores)
     np.testing.assert_array_equal(again.estimator.predict(data[FEATURES]),
                                   first.estimator.predict(data[FEATURES]))
-    for name in learning.METRICS:
-        np.testing.assert_array_equal(again.cv_scores[name], first.cv_scores[name])
     assert again.best_params == first.best_params
-    assert again.holdout_runs == first.holdout_runs
+    assert again.interval_halfwidth == first.interval_halfwidth
 
 
-def test_cv_scores_are_those_of_the_folds(data, models):
-    from sklearn.base import clone
-    from sklearn.metrics import mean_absolute_error, r2_score
+def test_the_verification_model_is_refitted_on_every_training_row(data, models):
+    from sklearn.ensemble import RandomForestRegressor
 
-    model = models["axial_stress"]["grouped"]
-    train, _ = learning.holdout_split(data, "grouped", TINY)
-    part = data.iloc[train].reset_index(drop=True)
-    fit, val = learning.cv_folds(part, "grouped", TINY)[0]
-    forest = clone(model.estimator).fit(part.loc[fit, FEATURES], part.loc[fit, "axial_stress"])
-    predicted = forest.predict(part.loc[val, FEATURES])
-    assert model.cv_scores["r2"][0] == pytest.approx(r2_score(part.loc[val, "axial_stress"], predicted))
-    assert model.cv_scores["mae"][0] == pytest.approx(
-        mean_absolute_error(part.loc[val, "axial_stress"], predicted))
-    assert (model.cv_scores["mae"] > 0).all() and (model.cv_scores["mse"] > 0).all()
-
-
-def test_metrics_table_has_a_row_per_target_and_protocol(models):
-    table = learning.metrics_table(models)
-    assert list(zip(table.target, table.protocol)) == [
-        (t, p) for t in learning.TARGETS for p in learning.PROTOCOLS]
-    numeric = [f"{kind}_{m}" for m in learning.METRICS for kind in ("holdout",)]
-    numeric += [f"cv_{m}_{s}" for m in learning.METRICS for s in ("mean", "std")]
-    assert np.isfinite(table[numeric].to_numpy(dtype=float)).all()
-    model = models["axial_stress"]["random"]
-    row = table.iloc[0]
-    assert row.cv_r2_mean == pytest.approx(np.mean(model.cv_scores["r2"]))
-    assert row.cv_mse_std == pytest.approx(np.std(model.cv_scores["mse"]))
-    assert row.holdout_mae == pytest.approx(model.holdout_metrics["mae"])
-
-
-# ---------------------------------------------------------------- verification
-
-def test_verify_covers_every_run_target_and_protocol(models):
-    verification = synthetic_runs(n_runs=8, seed=11, split="verification")
-    table = learning.verify(models, verification)
-    expected = {(run, t, p) for run in verification["run"].unique()
-                for t in learning.TARGETS for p in learning.PROTOCOLS}
-    assert set(zip(table.run, table.target, table.protocol)) == expected
-    assert len(table) == len(expected)
-    assert np.isfinite(table[list(learning.METRICS)].to_numpy(dtype=float)).all()
-    stress = table[table.target == "axial_stress"]
-    assert (stress.r2 > 0.8).all()  # the mapping from vx_std is the same in every run
-    assert (table.checkpoints == 60).all()
-    assert set(table.rock) == {"rock1", "rock2", "rock3", "rock4"}
-
-
-def test_add_predictions_uses_the_chosen_protocol(models):
-    verification = synthetic_runs(n_runs=8, seed=11, split="verification")
     for protocol in learning.PROTOCOLS:
-        predicted = learning.add_predictions(models, verification, protocol=protocol)
-        for target in learning.TARGETS:
-            np.testing.assert_array_equal(predicted[f"predicted_{target}"],
-                                          models[target][protocol].predict(verification))
-    flat = learning.add_predictions({t: models[t]["random"] for t in learning.TARGETS}, verification)
-    assert {"predicted_axial_stress", "predicted_time_to_failure_ms"} <= set(flat.columns)
-    assert "predicted_axial_stress" not in verification
+        model = models["axial_stress"][protocol]
+        assert model.train_rows == len(data) and len(model.train_runs) == data.run.nunique()
+        refit = RandomForestRegressor(**model.best_params, random_state=TINY.seed, n_jobs=1)
+        refit.fit(data[FEATURES], data["axial_stress"])
+        np.testing.assert_array_equal(refit.predict(data[FEATURES]), model.predict(data))
+
+
+# ---------------------------------------------------------------- verification and intervals
+
+def test_verification_is_per_run_over_both_spans(models):
+    verification = synthetic_runs(n_runs=8, seed=11, split="verification")
+    predicted = learning.predictions(models, verification)
+    table = learning.verify(predicted)
+    expected = {(run, t, p, s) for run in verification["run"].unique()
+                for t in learning.TARGETS for p in learning.PROTOCOLS for s in learning.SPANS}
+    assert set(zip(table.run, table.target, table.protocol, table.span)) == expected
+    whole = table[table.span == "whole curve"]
+    assert (whole.checkpoints == 60).all()
+    until = table[table.span == "until failure"]
+    per_run = (verification.time_to_failure >= 0).groupby(verification.run).sum()
+    assert (until.set_index("run").checkpoints.groupby(level=0).first() == per_run).all()
+    assert (table[table.target == "axial_stress"].r2 > 0.8).all()
+    summary = learning.verification_summary(table)
+    row = summary[(summary.target == "axial_stress") & (summary.protocol == "random")
+                  & (summary.span == "whole curve")].iloc[0]
+    runs = whole[(whole.target == "axial_stress") & (whole.protocol == "random")]
+    assert row.median_r2 == pytest.approx(runs.r2.median()) and row.runs == 8
+    assert row.min_r2 == pytest.approx(runs.r2.min())
+
+
+def test_conformal_intervals_reach_their_coverage_on_exchangeable_groups():
+    """Each group (run) has its own offset the features cannot see: residuals of
+    rows of seen runs understate the error on a new run; run-grouped folds do not."""
+    rng = np.random.default_rng(5)
+
+    def groups(count, start):
+        frames = []
+        for g in range(count):
+            x = rng.uniform(0, 10, 30)
+            offset = rng.normal(0, 2.0)
+            frames.append(pd.DataFrame({"run": f"g{start + g}", "x": x,
+                                        "y": np.sin(x) * 5 + offset + rng.normal(0, 0.3, 30)}))
+        return pd.concat(frames, ignore_index=True)
+
+    train, new = groups(40, 0), groups(300, 1000)
+    settings = LearningSettings(folds=5, seed=0, coverage=0.9)
+    params = {"n_estimators": 50, "min_samples_leaf": 5}
+    width = learning.conformal_halfwidth(train, "y", params, ["x"], settings)
+    model = learning.fitted(params, train, ["x"], "y", 0)
+    covered = np.abs(new.y - model.predict(new[["x"]])) <= width
+    assert 0.86 <= covered.mean() <= 0.95
+    # the same recipe on row-wise folds covers far less of a new run
+    rowwise = learning.forest(params, 0)
+    from sklearn.model_selection import cross_val_predict
+    residual = np.abs(train.y - cross_val_predict(rowwise, train[["x"]], train.y, cv=5))
+    naive = np.quantile(residual, 0.9)
+    assert (np.abs(new.y - model.predict(new[["x"]])) <= naive).mean() < 0.8
+
+
+def test_coverage_table_weighs_runs_by_their_rows(models):
+    verification = synthetic_runs(n_runs=8, seed=11, split="verification")
+    table = learning.verify(learning.predictions(models, verification))
+    coverage = learning.coverage_table(models, table)
+    assert set(coverage.nominal) == {TINY.coverage}
+    assert ((coverage.coverage >= coverage.worst_run) & (coverage.coverage <= 1)).all()
+    width = models["axial_stress"]["grouped"].interval_halfwidth
+    assert width > 0
+    assert set(coverage[coverage.target == "axial_stress"].half_width) >= {width}
 
 
 # ---------------------------------------------------------------- persistence
@@ -247,7 +299,7 @@ def test_saved_model_loads_and_predicts_the_same(tmp_path, models, data):
     assert path.stat().st_mode & 0o777 == 0o666 & ~umask
     loaded = learning.load_model(path)
     np.testing.assert_array_equal(loaded.predict(data), model.predict(data))
-    assert loaded.holdout_runs == model.holdout_runs
+    assert loaded.train_runs == model.train_runs
 
 
 # ---------------------------------------------------------------- errors
@@ -258,9 +310,9 @@ def test_missing_feature_column_is_named(data):
 
 
 def test_missing_target_column_is_named(data):
-    with pytest.raises(ValueError, match="time_to_failure_ms"):
-        learning.train_and_score(data.drop(columns=["time_to_failure_ms"]), "time_to_failure_ms",
-                                 "grouped", TINY)
+    with pytest.raises(ValueError, match="time_to_failure"):
+        learning.train_and_score(data.drop(columns=["time_to_failure_ms", "time_to_failure"]),
+                                 "time_to_failure_ms", "grouped", TINY)
     with pytest.raises(ValueError, match="stress"):
         learning.add_targets(data.drop(columns=["stress"]))
 
@@ -272,17 +324,15 @@ def test_non_finite_feature_is_named(data, models, bad):
     with pytest.raises(ValueError, match="vy_mean"):
         learning.train_and_score(broken, "axial_stress", "random", TINY)
     with pytest.raises(ValueError, match="vy_mean"):
-        learning.verify(models, broken)
+        learning.predictions(models, broken)
     with pytest.raises(ValueError, match="vy_mean"):
         learning.shap_values(models["axial_stress"]["random"], broken)
 
 
 def test_too_few_runs_for_the_grouped_protocol(data):
-    three_runs = data[data["run"].isin(sorted(data["run"].unique())[:3])]
+    two_runs = data[data["run"].isin(sorted(data["run"].unique())[:2])]
     with pytest.raises(ValueError, match="runs"):
-        learning.train_and_score(three_runs, "axial_stress", "grouped", TINY)
-    with pytest.raises(ValueError, match="runs"):
-        learning.cv_folds(three_runs.iloc[:100], "grouped", TINY)  # two runs, three folds
+        learning.train_and_score(two_runs, "axial_stress", "grouped", TINY)
     one_run = data[data["run"] == data["run"].iloc[0]]
     with pytest.raises(ValueError, match="runs"):
         learning.holdout_split(one_run, "grouped", TINY)
@@ -293,5 +343,9 @@ def test_unknown_names_are_refused(data):
         learning.train_and_score(data, "axial_stress", "stratified", TINY)
     with pytest.raises(ValueError, match="target"):
         learning.train_and_score(data, "strain", "random", TINY)
+    with pytest.raises(ValueError, match="feature set"):
+        learning.train_and_score(data, "axial_stress", "random", TINY, feature_set="sound")
     with pytest.raises(ValueError, match="folds"):
         LearningSettings(folds=1)
+    with pytest.raises(ValueError, match="failure"):
+        LearningSettings(failure="main_crack")

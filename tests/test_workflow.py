@@ -21,7 +21,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from failcast.quantities import FEATURES
+from failcast.dataset import ROCK_DESCRIPTORS
+from failcast.quantities import FEATURE_SETS
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.engine
@@ -34,15 +35,17 @@ def snakemake(workdir: Path, *extra: str, **kwargs) -> subprocess.CompletedProce
 
 
 def expected_outputs(workdir: Path) -> list[Path]:
-    names = ["metrics", "verification", "paper_vs_failcast"]
+    names = ["metrics", "cross_validation", "verification", "verification_summary", "intervals",
+             "failure_definitions", "feature_sets", "shap", "transfer", "paper_vs_failcast"]
     rocks = ["rock1", "rock2", "rock3", "rock4"]
     files = [f"results/tables/{n}.{e}" for n in names for e in ("md", "csv")]
     files += [f"results/tables/table_{r}.{e}" for r in rocks for e in ("md", "csv")]
     files += [f"results/figures/{kind}_{r}.png" for kind in ("stress_strain", "sample")
               for r in rocks]
-    files += [f"results/figures/{f}.png" for f in ("predicted_vs_actual", "shap",
+    files += [f"results/figures/{f}.png" for f in ("predicted_vs_actual", "shap_paper", "shap_memory",
                                                    "verification_axial_stress",
-                                                   "verification_time_to_failure_ms")]
+                                                   "verification_time_to_failure_ms",
+                                                   "moving_window")]
     return [workdir / f for f in files]
 
 
@@ -68,9 +71,10 @@ def test_datasets_have_the_schema(smoke):
     verification = pd.read_parquet(smoke / "results/dataset/verification.parquet")
     for table in (training, verification):
         for column in ["run", "rock", "split", "step", "time", "strain", "stress",
-                       "time_to_failure", *FEATURES]:
+                       "time_to_failure", "failure_time", *FEATURE_SETS["memory"],
+                       *ROCK_DESCRIPTORS]:
             assert column in table.columns
-        assert table[FEATURES].notna().all().all()
+        assert table[FEATURE_SETS["memory"]].notna().all().all()
     assert training.run.nunique() == 4 * runs_per_rock
     assert set(training.split) == {"training"} and set(verification.split) == {"verification"}
     assert not set(training.run) & set(verification.run)
@@ -78,17 +82,30 @@ def test_datasets_have_the_schema(smoke):
 
 def test_metrics_are_finite_and_verification_covers_all_eight_tests(smoke):
     metrics = pd.read_csv(smoke / "results/tables/metrics.csv")
-    assert set(zip(metrics.target, metrics.protocol)) == {
-        (t, p) for t in ("axial_stress", "time_to_failure_ms") for p in ("random", "grouped")}
-    numeric = metrics.filter(regex="^(cv|holdout)_")
-    assert numeric.notna().all().all()
-    # the grouped protocol never shares a run between training and hold-out
+    assert set(zip(metrics.features, metrics.target, metrics.protocol)) == {
+        (f, t, p) for f in ("paper", "memory") for t in ("axial_stress", "time_to_failure_ms")
+        for p in ("random", "grouped")}
+    assert metrics.filter(regex="^test_").notna().all().all()
+    smoke_config = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    assert (metrics.repeats == smoke_config["learning"]["repeats"]).all()
+    # the grouped protocol never shares a run between training and test set
     assert (metrics[metrics.protocol == "grouped"].shared_runs == 0).all()
+    cv = pd.read_csv(smoke / "results/tables/cross_validation.csv")
+    assert set(cv["cross validation"]) == {"kfold_shuffled", "kfold_unshuffled", "group_kfold"}
     verification = pd.read_csv(smoke / "results/tables/verification.csv")
     tests = {run.split("_")[1] for run in verification.run}
     assert tests == {f"test{r}{k}" for r in range(1, 5) for k in (1, 2)}
-    assert verification[["r2", "mae", "mse"]].notna().all().all()
-    assert len(verification) == 8 * 2 * 2
+    assert verification[["r2", "mae", "mse", "coverage"]].notna().all().all()
+    assert len(verification) == 8 * 2 * 2 * 2 * 2  # runs, targets, protocols, sets, spans
+    intervals = pd.read_csv(smoke / "results/tables/intervals.csv")
+    assert intervals.coverage.between(0, 1).all() and (intervals.half_width > 0).all()
+    definitions = pd.read_csv(smoke / "results/tables/failure_definitions.csv")
+    assert {"peak", "stress_below_80", "most_breaks"} <= set(definitions.definition)
+    shap = pd.read_csv(smoke / "results/tables/shap.csv")
+    assert set(shap[shap.feature == "vz_std"].axis) == {"axial"}
+    transfer = pd.read_csv(smoke / "results/tables/transfer.csv")
+    assert {"pooled", "pooled + rock descriptors", "per rock"} == set(transfer.variant)
+    assert {"absolute", "dimensionless"} == set(transfer.targets)
 
 
 def test_a_second_invocation_has_nothing_to_do(smoke):

@@ -9,6 +9,12 @@ the study's, and with ``--baseline BINARY`` (repeatable) first on other
 engine builds at the cautious settings, so every speed-up is a ratio
 measured in one invocation.
 
+``failcast-bench window`` runs the dense cylinder at the study's settings
+twice in one invocation, its window statistics (the ``memory`` features)
+sampled ``WINDOW_SAMPLES`` times per checkpoint interval and once, and
+reports the cost per particle-step of each and their difference: what the
+in-deck window statistics cost.
+
 ``failcast-bench stability`` sweeps the time step of a small test rock up to
 and past the engine's guard (lifted where needed with ``dt_safety``), then
 runs it without damping, at twenty times the loading rate and with extreme
@@ -31,7 +37,7 @@ from failcast.atomic import write_text
 from failcast.macro import MacroError
 from failcast.parameters import Loading, MicroParameters, Sample
 from failcast.sanity import UnphysicalRun
-from failcast.simulation import run_compression
+from failcast.simulation import WINDOW_SAMPLES, run_compression
 
 LOOP_LINE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
@@ -93,9 +99,11 @@ SETTINGS_STEPS = [
 ]
 
 
-def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
+def timed_run(folder: Path, loading: Loading, binary: Path | None,
+              window_samples: int | None = None) -> dict:
     """One compression of the dense cylinder: its cost and its result."""
-    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary)
+    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary,
+                             window_samples=window_samples)
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]
     before = [s for s in segments if s["end_step"] <= peak]
@@ -131,6 +139,21 @@ def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
             "engine_build": json.loads(build_record.read_text()) if build_record.exists() else None}
 
 
+def window_benchmark(folder: Path) -> dict:
+    """Cost per particle-step with the window statistics sampled WINDOW_SAMPLES
+    times per checkpoint interval, and once (their cost is the difference)."""
+    runs = {f"{samples} sample(s) per window": timed_run(folder / f"samples{samples}", Loading(),
+                                                         None, samples)
+            for samples in (1, WINDOW_SAMPLES)}
+    once, full = runs.values()
+    extra = {f"extra_us_per_particle_step_{phase}": round(
+        full[f"us_per_particle_step_{phase}"] - once[f"us_per_particle_step_{phase}"], 4)
+        for phase in ("before_peak", "after_peak")}
+    return {"runs": runs, **extra,
+            "extra_share_before_peak": round(extra["extra_us_per_particle_step_before_peak"]
+                                             / once["us_per_particle_step_before_peak"], 4)}
+
+
 def stability_benchmark(folder: Path) -> dict:
     loading = STABILITY_LOADING
     reference = run_compression(folder / "reference", SMALL_CYLINDER, SMALL_ROCK,
@@ -159,7 +182,7 @@ def stability_benchmark(folder: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
-    parser.add_argument("benchmark", choices=["engine", "stability"])
+    parser.add_argument("benchmark", choices=["engine", "window", "stability"])
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
@@ -168,6 +191,8 @@ def main(argv: list[str] | None = None) -> int:
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":
         report = engine_benchmark(args.folder, args.baseline)
+    elif args.benchmark == "window":
+        report = window_benchmark(args.folder)
     else:
         report = stability_benchmark(args.folder)
     text = json.dumps(report, indent=2) + "\n"

@@ -1,21 +1,90 @@
-"""The learning data set: every checkpoint row of a set of runs, labelled with its run."""
+"""The learning data set: every checkpoint row of a set of runs, labelled with its run.
+
+Each row also carries
+
+- ``time_to_failure`` (s) under the chosen failure definition, recomputed here
+  from the run's own checkpoints (so a new definition needs no new run), and
+  ``failure_time_<definition>`` for every definition (NaN where a run never
+  reaches the event), which the failure-definition table compares;
+- ``broken_in_interval``: bonds broken since the previous checkpoint;
+- the rock descriptors (``ROCK_DESCRIPTORS``): what is known of the rock
+  before its test (laboratory E and UCS, grain radii, sample size), never
+  read from the run's own response.
+"""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
+
+from failcast.macro import DEFAULT_FAILURE, FAILURE_DEFINITIONS, MacroError, failure_time
 
 # what a row takes from its run's macro.json
 RUN_LABELS = ("run", "rock", "split", "kind")
+ROCK_DESCRIPTORS = ["rock_youngs_modulus", "rock_ucs", "rock_r_min", "rock_r_max", "rock_radius",
+                    "rock_height"]
 
 
-def assemble(tables: list[Path | str]) -> pd.DataFrame:
-    """The checkpoint tables (``<run>/checkpoints.parquet``) one under the other, each
-    row labelled with the run, rock, split and kind its ``macro.json`` names."""
+def rock_descriptors(rock: dict, sample: dict) -> dict:
+    """A rock's laboratory E and UCS (Pa, the middle of their ranges) and its
+    sample's geometry (m)."""
+    lab = rock["laboratory"]
+    return {"rock_youngs_modulus": float(np.mean(lab["youngs_modulus"])),
+            "rock_ucs": float(np.mean(lab["ucs"])),
+            "rock_r_min": sample["r_min"], "rock_r_max": sample["r_max"],
+            "rock_radius": sample["radius"], "rock_height": sample["height"]}
+
+
+def failure_times(checkpoints: pd.DataFrame) -> dict:
+    """definition -> failure time (s), NaN where the run never reaches the event."""
+    times = {}
+    for definition in FAILURE_DEFINITIONS:
+        try:
+            times[definition] = failure_time(checkpoints, definition)
+        except MacroError:
+            times[definition] = float("nan")
+    return times
+
+
+def labelled(checkpoints: pd.DataFrame, failure: str = DEFAULT_FAILURE) -> pd.DataFrame:
+    """One run's checkpoints with its failure times, time to failure and interval counts."""
+    times = failure_times(checkpoints)
+    if not np.isfinite(times[failure]):
+        failure_time(checkpoints, failure)  # raises, naming why
+    broken = checkpoints["broken_bonds"].to_numpy(dtype=float)
+    return checkpoints.assign(
+        failure_time=times[failure], time_to_failure=times[failure] - checkpoints["time"],
+        broken_in_interval=np.diff(broken, prepend=0.0),
+        **{f"failure_time_{name}": value for name, value in times.items()})
+
+
+def assemble(tables: list[Path | str], rocks: dict | None = None,
+             failure: str = DEFAULT_FAILURE) -> pd.DataFrame:
+    """The checkpoint tables (``<run>/checkpoints.parquet``) one under the other.
+
+    Parameters
+    ----------
+    tables : list of path
+        Checkpoint tables; each row is labelled with the run, rock, split and
+        kind its ``macro.json`` names.
+    rocks : dict, optional
+        The config's ``rocks``: with it, each row carries its rock's descriptors.
+    failure : str
+        The failure definition of ``time_to_failure`` (a key of
+        ``macro.FAILURE_DEFINITIONS``).
+    """
     parts = []
     for table in tables:
         summary = json.loads((Path(table).parent / "macro.json").read_text())
-        parts.append(pd.read_parquet(table).assign(**{key: summary[key] for key in RUN_LABELS}))
+        try:
+            part = labelled(pd.read_parquet(table), failure)
+        except MacroError as error:
+            raise MacroError(f"{table}: {error}") from error
+        part = part.assign(**{key: summary[key] for key in RUN_LABELS})
+        if rocks is not None:
+            part = part.assign(**rock_descriptors(rocks[summary["rock"]], summary["sample"]))
+        parts.append(part)
     return pd.concat(parts, ignore_index=True)

@@ -5,9 +5,11 @@ absent, old or complete (temporary file in the same folder, then
 ``os.replace``) and returns the path.
 
 - ``stress_strain_figure``: stress-strain curves of one rock (paper Figs. 2, 4, 6, 8);
-- ``predicted_vs_actual_figure``: hold-out predictions per target and protocol (Fig. 10);
+- ``moving_window_figure``: the moving time window drawn from a real run (Fig. 9);
+- ``predicted_vs_actual_figure``: test-set predictions per target and protocol (Fig. 10);
 - ``shap_figure``: mean |SHAP| bars and beeswarms per target (Fig. 11);
-- ``verification_figure``: the verification runs of one target (Figs. 12, 13).
+- ``verification_figure``: the verification runs of one target, with the
+  prediction interval as a band (Figs. 12, 13).
 """
 
 from __future__ import annotations
@@ -23,8 +25,8 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
 from failcast.atomic import staged
-from failcast.learning import add_targets, model_list, shap_importance
-from failcast.quantities import PROTOCOLS, TARGETS
+from failcast.learning import model_list, shap_importance
+from failcast.quantities import AXIAL, PROTOCOLS, TARGETS, axis_role
 
 DPI = 150
 FEATURE_VALUE_CMAP = "coolwarm"
@@ -101,7 +103,8 @@ def _colours(n: int):
 # ---------------------------------------------------------------- predicted vs actual
 
 def predicted_vs_actual_figure(models, path) -> Path:
-    """Hold-out predictions against numerical values: rows = targets, columns = protocols."""
+    """Test-set predictions against numerical values (the first of the repeated
+    splits): rows = targets, columns = protocols."""
     models = model_list(models)
     if not models:
         raise ValueError("no trained model to draw")
@@ -120,10 +123,12 @@ def predicted_vs_actual_figure(models, path) -> Path:
                 continue
             holdout = model.holdout
             ax.scatter(holdout["actual"], holdout["predicted"], s=8, alpha=0.5, lw=0, color="C0",
-                       label="hold-out checkpoint")
+                       label="test-set checkpoint (split 1)")
             _identity_line(ax, holdout["actual"], holdout["predicted"])
+            mean, std = model.test_metrics["r2"]
             ax.set_title(f"{TARGETS[target].label}, {protocol} split\n"
-                         f"hold-out R² = {model.holdout_metrics['r2']:.3f}", fontsize=10)
+                         f"split 1 R² = {_r2(holdout['actual'], holdout['predicted']):.3f}; "
+                         f"{len(model.test_scores)} splits: {mean:.3f} ± {std:.3f}", fontsize=9)
             ax.set_xlabel(f"numerical {label}")
             ax.set_ylabel(f"predicted {label}")
             ax.set_aspect("equal", adjustable="box")
@@ -138,6 +143,7 @@ def shap_figure(shap_by_target: Mapping[str, tuple], path) -> Path:
     """Mean |SHAP| bars (top row) and beeswarms (bottom row), one column per target.
 
     ``shap_by_target``: target -> ``(values, X_used)`` as ``learning.shap_values`` returns.
+    Each feature is labelled axial or lateral (the project compresses along z).
     """
     if not shap_by_target:
         raise ValueError("no SHAP values to draw")
@@ -156,7 +162,7 @@ def shap_figure(shap_by_target: Mapping[str, tuple], path) -> Path:
         bars = axes[0][j]
         positions = np.arange(len(order))[::-1]  # most important on top
         bars.barh(positions, importance.to_numpy(), color="C0")
-        bars.set_yticks(positions, order)
+        bars.set_yticks(positions, [_with_axis(name) for name in order])
         bars.set_xlabel(f"mean |SHAP value| ({unit})" if unit else "mean |SHAP value|")
         bars.set_title(f"{label}: feature importance", fontsize=10)
         bars.grid(axis="x", alpha=0.3)
@@ -169,6 +175,11 @@ def shap_figure(shap_by_target: Mapping[str, tuple], path) -> Path:
     colourbar.set_ticks([0, 1], labels=["low", "high"])
     colourbar.set_label("feature value")
     return _save(figure, path)
+
+
+def _with_axis(feature: str) -> str:
+    role = axis_role(feature)
+    return feature if role == "-" else f"{feature} ({role})"
 
 
 def _beeswarm(ax, values: np.ndarray, X_used: pd.DataFrame, order: list, seed: int) -> None:
@@ -190,39 +201,44 @@ def _beeswarm(ax, values: np.ndarray, X_used: pd.DataFrame, order: list, seed: i
         ax.scatter(shap_column, y0 + jitter, c=colour, cmap=FEATURE_VALUE_CMAP, vmin=0, vmax=1,
                    s=6, lw=0, alpha=0.8, rasterized=True)
     ax.axvline(0.0, color="grey", lw=0.8)
-    ax.set_yticks(np.arange(len(order))[::-1], order)
+    ax.set_yticks(np.arange(len(order))[::-1], [_with_axis(name) for name in order])
     ax.set_ylim(-0.6, len(order) - 0.4)
     ax.grid(axis="x", alpha=0.3)
 
 
 # ---------------------------------------------------------------- verification
 
-def verification_figure(verification_df: pd.DataFrame, target: str, path) -> Path:
+def verification_figure(predicted: pd.DataFrame, target: str, path, title: str) -> Path:
     """The verification runs of ``target``: one row per rock, two panels per run.
 
     For each run (in name order, so testR1 before testR2): predicted against
     numerical values with the y = x line, then the numerical curve against
     axial strain (stress-strain for axial stress, time to failure for TtF)
-    with the predictions as points.  ``verification_df`` holds the
-    verification checkpoints with a ``predicted_<target>`` column
-    (``learning.add_predictions``).
+    with the predictions as points and the prediction interval as a band.
+    ``predicted``: rows of ``learning.predictions`` of one model per target
+    (``actual``, ``predicted``, ``lower``, ``upper``, ``until_failure``).
+    R² is per run, over the rows until failure and over the whole curve.
     """
     if target not in TARGETS:
         raise ValueError(f"unknown target {target!r}; choose one of {list(TARGETS)}")
-    predicted_column = f"predicted_{target}"
-    required = ["run", "rock", "strain", predicted_column]
-    missing = [c for c in required if c not in verification_df.columns]
+    required = ["run", "rock", "strain", "target", "actual", "predicted", "lower", "upper",
+                "until_failure"]
+    missing = [c for c in required if c not in predicted.columns]
     if missing:
         raise ValueError(f"missing column(s) for the verification figure: {', '.join(missing)}")
-    df = verification_df if target in verification_df.columns else add_targets(verification_df)
+    df = predicted[predicted["target"] == target]
     if df.empty:
-        raise ValueError("no verification checkpoint to draw")
+        raise ValueError(f"no verification prediction of {target} to draw")
+    for column in ("features", "protocol"):
+        if column in df.columns and df[column].nunique() > 1:
+            raise ValueError(f"predictions of several models ({column}): choose one per target")
     rocks = sorted(df["rock"].astype(str).unique())
     runs_by_rock = {rock: sorted(df.loc[df["rock"].astype(str) == rock, "run"].astype(str).unique())
                     for rock in rocks}
     per_rock = max(len(runs) for runs in runs_by_rock.values())
     label = TARGETS[target].axis_label
-    figure = _figure(3.3 * 2 * per_rock, 2.9 * len(rocks))
+    figure = _figure(3.3 * 2 * per_rock, 2.9 * len(rocks) + 0.5)
+    figure.suptitle(title, fontsize=10)
     axes = figure.subplots(len(rocks), 2 * per_rock, squeeze=False)
     for i, rock in enumerate(rocks):
         for k in range(per_rock):
@@ -235,24 +251,92 @@ def verification_figure(verification_df: pd.DataFrame, target: str, path) -> Pat
             rows = df[df["run"].astype(str) == run]
             if "step" in rows.columns:
                 rows = rows.sort_values("step", kind="stable")
-            actual = rows[target].to_numpy(dtype=float)
-            predicted = rows[predicted_column].to_numpy(dtype=float)
+            before = rows["until_failure"].to_numpy(dtype=bool)
+            actual = rows["actual"].to_numpy(dtype=float)
+            guess = rows["predicted"].to_numpy(dtype=float)
             strain = rows["strain"].to_numpy(dtype=float) * 100.0
 
-            scatter_ax.scatter(actual, predicted, s=8, alpha=0.6, lw=0, color="C0")
-            _identity_line(scatter_ax, actual, predicted)
-            scatter_ax.set_title(f"{run}: R² = {_r2(actual, predicted):.3f}", fontsize=9)
+            scatter_ax.scatter(actual[before], guess[before], s=8, alpha=0.6, lw=0, color="C0",
+                               label="until failure")
+            scatter_ax.scatter(actual[~before], guess[~before], s=8, alpha=0.6, lw=0, color="C7",
+                               label="after failure")
+            _identity_line(scatter_ax, actual, guess)
+            scatter_ax.set_title(f"{run}: R² {_r2(actual[before], guess[before]):.3f} until "
+                                 f"failure,\n{_r2(actual, guess):.3f} whole curve", fontsize=8)
             scatter_ax.set_xlabel(f"numerical {label}", fontsize=8)
             scatter_ax.set_ylabel(f"predicted {label}", fontsize=8)
             scatter_ax.grid(alpha=0.3)
+            scatter_ax.legend(fontsize=6, frameon=False)
 
+            curve_ax.fill_between(strain, rows["lower"].to_numpy(dtype=float),
+                                  rows["upper"].to_numpy(dtype=float), color="C3", alpha=0.15,
+                                  lw=0, label="prediction interval")
             curve_ax.plot(strain, actual, "k-", lw=1.2, label="numerical")
-            curve_ax.scatter(strain, predicted, s=8, color="C3", lw=0, label="predicted", zorder=3)
+            curve_ax.scatter(strain, guess, s=8, color="C3", lw=0, label="predicted", zorder=3)
+            if (~before).any():
+                curve_ax.axvline(strain[before][-1] if before.any() else strain[0], color="grey",
+                                 lw=0.8, ls="--", label="failure")
             if target == "time_to_failure_ms":
                 curve_ax.axhline(0.0, color="grey", lw=0.8, ls=":")
-            curve_ax.set_title(f"{run}: {TARGETS[target].label} vs strain", fontsize=9)
+            curve_ax.set_title(f"{run}: {TARGETS[target].label} vs strain", fontsize=8)
             curve_ax.set_xlabel("axial strain (%)", fontsize=8)
             curve_ax.set_ylabel(label, fontsize=8)
             curve_ax.grid(alpha=0.3)
-            curve_ax.legend(fontsize=7, frameon=False)
+            curve_ax.legend(fontsize=6, frameon=False)
+    return _save(figure, path)
+
+
+# ---------------------------------------------------------------- moving time window
+
+def moving_window_figure(checkpoints: pd.DataFrame, run: str, path, windows: int = 4) -> Path:
+    """The paper's Fig. 9 from a real run: its stress history with the checkpoints,
+    a few windows (intervals between checkpoints) shaded, and what one row of the
+    data set holds: the snapshot feature at the checkpoint, the statistic over its
+    window, and the targets (stress, time to failure) at the checkpoint.
+
+    ``checkpoints``: one run's checkpoint table (with ``vz_std`` and
+    ``vz_std_window``, ``time_to_failure``).
+    """
+    snapshot, window = f"v{AXIAL}_std", f"v{AXIAL}_std_window"
+    required = ["time", "stress", snapshot, window, "time_to_failure"]
+    missing = [c for c in required if c not in checkpoints.columns]
+    if missing:
+        raise ValueError(f"missing column(s) for the moving-window figure: {', '.join(missing)}")
+    rows = checkpoints.sort_values("time")
+    time = rows["time"].to_numpy(dtype=float) * 1e3
+    stress = rows["stress"].to_numpy(dtype=float) * 1e-6
+    figure = _figure(8.0, 7.0)
+    axes = figure.subplots(3, 1, sharex=True)
+    failure = float((rows["time"] + rows["time_to_failure"]).iloc[0]) * 1e3
+    peak = int(np.argmax(stress))
+    # the windows shown: the last few before the peak, where a forecast matters
+    shown = range(max(1, peak - windows + 1), peak + 1)
+    for ax in axes:
+        for k in shown:
+            ax.axvspan(time[k - 1], time[k], color="C1" if k % 2 else "C2", alpha=0.15, lw=0)
+        ax.axvline(failure, color="k", ls="--", lw=0.9)
+        ax.grid(alpha=0.3)
+    axes[0].plot(time, stress, "k-", lw=1.0)
+    axes[0].plot(time, stress, "o", color="C0", ms=3, label="checkpoint (every window's end)")
+    axes[0].set_ylabel("axial stress (MPa)")
+    axes[0].annotate("failure (t_f)", (failure, stress.max() * 0.5), xytext=(4, 0),
+                     textcoords="offset points", fontsize=8)
+    axes[0].legend(fontsize=7, frameon=False, loc="upper left")
+    axes[1].step(time, rows[window].to_numpy(dtype=float), where="pre", color="C3",
+                 label=f"{window}: mean over the window")
+    axes[1].plot(time, rows[snapshot].to_numpy(dtype=float), "o", color="C0", ms=3,
+                 label=f"{snapshot}: snapshot at the checkpoint")
+    axes[1].set_ylabel("axial velocity spread (m/s)")
+    axes[1].legend(fontsize=7, frameon=False, loc="upper left")
+    axes[2].plot(time, rows["time_to_failure"].to_numpy(dtype=float) * 1e3, "o-", color="C0",
+                 ms=3, lw=0.8)
+    axes[2].axhline(0.0, color="grey", lw=0.8, ls=":")
+    axes[2].set_ylabel("time to failure (ms)")
+    axes[2].set_xlabel("time (ms)")
+    k = peak
+    axes[2].annotate("one row: features of window k,\ntargets at its checkpoint",
+                     (time[k], float(rows["time_to_failure"].iloc[k]) * 1e3), xytext=(-150, -5),
+                     textcoords="offset points", fontsize=8, arrowprops={"arrowstyle": "->"})
+    figure.suptitle(f"Moving time window, run {run} (shaded: windows {shown.start}-{shown.stop - 1})",
+                    fontsize=10)
     return _save(figure, path)

@@ -1,29 +1,43 @@
-"""Random Forest regression of axial stress and time to failure from the seven features.
+"""Random Forest regression of axial stress and time to failure from pseudo acoustic emission.
 
-One model per target, as in the paper: an 80/20 hold-out split, K-fold cross
-validation on the 80 % inside a grid search over ``n_estimators``,
-``max_depth`` and ``min_samples_leaf``, scored by R², MAE and MSE (mean and
-standard deviation over the folds of the best parameters); SHAP values from
-``shap.TreeExplainer``; the trained models then predict the verification runs.
+One model per target, feature set and protocol.  What is scored, and how:
 
-Two protocols score the same kind of model side by side:
+- **test-set scores** (the paper's Section 3.3): R², MAE and MSE on the 20 %
+  hold-out of ``repeats`` seeded 80/20 splits, as mean and standard
+  deviation (ddof 1) over the repeats.  Each split refits the search's best
+  parameters on its 80 % and scores its 20 %.  The parameters are selected
+  once, by the grid search over all training rows, so the selection has seen
+  every split's test rows: the spread of the grid's cross-validation R²
+  (``grid_r2_spread``) bounds that optimism.
+- **cross-validation scores**, reported apart and labelled as such: the best
+  parameters' K folds, shuffled (``KFold(shuffle=True)``) and unshuffled
+  (scikit-learn's default, contiguous blocks of rows), and grouped by run.
+- **the verification model**: the best forest refitted on every training row
+  (all training runs), which predicts the verification runs.
+- **prediction intervals**: split conformal on run groups.  The absolute
+  residuals of out-of-fold predictions under ``GroupKFold`` by run give the
+  half-width that covers ``coverage`` of the rows of a run never seen.
+
+Two protocols:
 
 - ``"random"`` (the paper's): rows are split and folded at random.  Neighbouring
   checkpoints of one run fall on both sides, so the score is flattered by
   interpolation inside runs the model has already seen.
-- ``"grouped"``: runs are kept whole.  The hold-out is a ``GroupShuffleSplit``
-  by run, the folds a ``GroupKFold`` by run, so every score is on runs the model
-  never saw.
+- ``"grouped"``: runs are kept whole (``GroupShuffleSplit``, ``GroupKFold``).
 
-Targets are in the paper's units: axial stress in MPa, time to failure in ms.
-R² is reported as a fraction (the paper prints per cent).  Everything is
-seeded by ``LearningSettings.seed``: the same data in the same row order and
-the same settings give identical models and metrics, whatever ``n_jobs``.
+Rows: with ``rows="until_failure"`` (the paper predicts "until failure") only
+the checkpoints up to the run's failure time enter training and scoring;
+verification is scored over both spans.
+
+Targets are in the paper's units (axial stress in MPa, time to failure in
+ms) or dimensionless (``quantities.DIMENSIONLESS_TARGETS``).  R² is a
+fraction.  Everything is seeded by ``LearningSettings.seed``.
 """
 
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -42,12 +56,23 @@ from sklearn.model_selection import (
 )
 
 from failcast.atomic import staged
-from failcast.quantities import FEATURES, PROTOCOLS, TARGETS
+from failcast.macro import FAILURE_DEFINITIONS
+from failcast.quantities import (
+    ALL_TARGETS,
+    DEFAULT_FEATURE_SET,
+    FEATURE_SETS,
+    FEATURES,
+    PROTOCOLS,
+    TARGETS,  # noqa: F401 (callers take the target names from here)
+)
 from failcast.schema import default
 
 METRICS = ("r2", "mae", "mse")
+ROWS = ("until_failure", "all")
+SPANS = ("whole curve", "until failure")
+CV_KINDS = ("kfold_shuffled", "kfold_unshuffled", "group_kfold")
 _SCORING = {"r2": "r2", "mae": "neg_mean_absolute_error", "mse": "neg_mean_squared_error"}
-_SIGN = {"r2": 1.0, "mae": -1.0, "mse": -1.0}  # sklearn maximises, so errors come negated
+_SEARCH_FOLDS = {"random": "kfold_shuffled", "grouped": "group_kfold"}
 
 
 def _learning_default(key: str):
@@ -63,6 +88,10 @@ class LearningSettings:
     grid: dict = field(default_factory=lambda: copy.deepcopy(_learning_default("grid")))
     seed: int = _learning_default("seed")
     shap_samples: int = _learning_default("shap_samples")  # rows explained (a seeded subsample)
+    repeats: int = _learning_default("repeats")  # seeded 80/20 splits of the test-set scores
+    failure: str = _learning_default("failure")  # a key of macro.FAILURE_DEFINITIONS
+    rows: str = _learning_default("rows")  # "until_failure" or "all"
+    coverage: float = _learning_default("coverage")  # nominal coverage of the intervals
     n_jobs: int = 1  # parallel fits of the grid search
 
     def __post_init__(self):
@@ -70,8 +99,17 @@ class LearningSettings:
             raise ValueError(f"test_fraction must lie strictly between 0 and 1, not {self.test_fraction}")
         if self.folds < 2:
             raise ValueError(f"folds must be at least 2, not {self.folds}")
+        if self.repeats < 2:
+            raise ValueError(f"repeats must be at least 2 (a standard deviation), not {self.repeats}")
         if self.shap_samples < 1:
             raise ValueError(f"shap_samples must be positive, not {self.shap_samples}")
+        if not 0.0 < self.coverage < 1.0:
+            raise ValueError(f"coverage must lie strictly between 0 and 1, not {self.coverage}")
+        if self.failure not in FAILURE_DEFINITIONS:
+            raise ValueError(f"unknown failure definition {self.failure!r}; choose one of "
+                             f"{list(FAILURE_DEFINITIONS)}")
+        if self.rows not in ROWS:
+            raise ValueError(f"rows must be one of {list(ROWS)}, not {self.rows!r}")
         unknown = sorted(set(self.grid) - {"n_estimators", "max_depth", "min_samples_leaf",
                                             "max_features", "min_samples_split"})
         if unknown:
@@ -80,30 +118,41 @@ class LearningSettings:
 
 @dataclass(frozen=True)
 class TrainedModel:
-    """One target's Random Forest under one protocol, with its scores."""
+    """One target's Random Forest for one feature set under one protocol, with its scores."""
 
     target: str
     protocol: str
-    estimator: RandomForestRegressor  # best parameters, refitted on the whole training part
+    feature_set: str
+    features: tuple
+    estimator: RandomForestRegressor  # best parameters, refitted on every training row
     best_params: dict
-    cv_scores: dict  # metric -> per-fold scores of the best parameters (np.ndarray)
-    holdout_metrics: dict  # metric -> score on the hold-out
-    holdout: pd.DataFrame  # hold-out rows: run, rock, step, actual, predicted
+    grid_r2_spread: float  # best minus median CV R² over the grid points
+    test_scores: pd.DataFrame  # one row per repeated split: repeat, r2, mae, mse
+    cv_scores: dict  # CV kind -> metric -> per-fold scores of the best parameters
+    holdout: pd.DataFrame  # first split's test rows: run, rock, step, actual, predicted
+    interval_halfwidth: float  # split-conformal half-width (target unit), run-grouped folds
     train_rows: int
     train_runs: tuple
-    holdout_runs: tuple
-    features: tuple
     settings: LearningSettings
 
     @property
-    def cv_metrics(self) -> dict:
-        """metric -> (mean, standard deviation) over the folds."""
-        return {name: (float(np.mean(s)), float(np.std(s))) for name, s in self.cv_scores.items()}
+    def test_metrics(self) -> dict:
+        """metric -> (mean, standard deviation with ddof 1) over the repeated splits."""
+        return {name: _mean_std(self.test_scores[name]) for name in METRICS}
+
+    def cv_metrics(self, kind: str) -> dict:
+        """metric -> (mean, standard deviation with ddof 1) over the folds of ``kind``."""
+        return {name: _mean_std(scores) for name, scores in self.cv_scores[kind].items()}
 
     def predict(self, df: pd.DataFrame) -> np.ndarray:
         _check_columns(df, self.features, "feature")
         _check_finite(df, self.features)
         return self.estimator.predict(df[list(self.features)])
+
+
+def _mean_std(values) -> tuple[float, float]:
+    values = np.asarray(values, dtype=float)
+    return float(np.mean(values)), float(np.std(values, ddof=1)) if len(values) > 1 else float("nan")
 
 
 # ---------------------------------------------------------------- checks
@@ -127,8 +176,8 @@ def _check_finite(df: pd.DataFrame, columns: Iterable[str]) -> None:
 
 
 def _check_target(target: str) -> None:
-    if target not in TARGETS:
-        raise ValueError(f"unknown target {target!r}; choose one of {list(TARGETS)}")
+    if target not in ALL_TARGETS:
+        raise ValueError(f"unknown target {target!r}; choose one of {list(ALL_TARGETS)}")
 
 
 def _check_protocol(protocol: str) -> None:
@@ -136,158 +185,271 @@ def _check_protocol(protocol: str) -> None:
         raise ValueError(f"unknown protocol {protocol!r}; choose one of {list(PROTOCOLS)}")
 
 
-def _learning_frame(df: pd.DataFrame, target: str) -> pd.DataFrame:
+def feature_list(feature_set: str) -> list[str]:
+    """The columns of a named feature set."""
+    if feature_set not in FEATURE_SETS:
+        raise ValueError(f"unknown feature set {feature_set!r}; choose one of {list(FEATURE_SETS)}")
+    return list(FEATURE_SETS[feature_set])
+
+
+def learning_rows(df: pd.DataFrame, target: str, features, rows: str = "all") -> pd.DataFrame:
+    """The rows a forest learns from: checked, with the target, ``rows`` kept."""
     _check_target(target)
     _check_columns(df, ["run"], "run")
-    _check_columns(df, FEATURES, "feature")
+    _check_columns(df, features, "feature")
+    df = _with_targets(df, [target])
     if target not in df.columns:
         raise ValueError(f"missing target column: {target} (add it with add_targets)")
-    _check_finite(df, [*FEATURES, target])
+    if rows == "until_failure":
+        df = df[until_failure(df)]
+    elif rows != "all":
+        raise ValueError(f"rows must be one of {list(ROWS)}, not {rows!r}")
+    _check_finite(df, [*features, target])
     return df.reset_index(drop=True)
+
+
+def until_failure(df: pd.DataFrame) -> np.ndarray:
+    """Which rows are at or before their run's failure (time to failure >= 0)."""
+    _check_columns(df, ["time_to_failure"], "time-to-failure")
+    return df["time_to_failure"].to_numpy(dtype=float) >= 0.0
 
 
 # ---------------------------------------------------------------- targets
 
-def add_targets(df: pd.DataFrame) -> pd.DataFrame:
-    """A copy of ``df`` with ``axial_stress`` (MPa) and ``time_to_failure_ms`` (ms)."""
-    _check_columns(df, [t.source for t in TARGETS.values()], "source")
-    return df.assign(**{name: df[t.source] * t.scale for name, t in TARGETS.items()})
+def add_targets(df: pd.DataFrame, targets: Iterable[str] = ALL_TARGETS) -> pd.DataFrame:
+    """A copy of ``df`` with target columns: ``axial_stress`` (MPa), ``time_to_failure_ms``
+    (ms), and the dimensionless ones whose scale columns (``rock_ucs``, ``failure_time``)
+    the table holds."""
+    chosen = {name: ALL_TARGETS[name] for name in targets}
+    _check_columns(df, sorted({t.source for t in chosen.values() if not t.per}), "source")
+    columns = {}
+    for name, target in chosen.items():
+        if not target.per:
+            columns[name] = df[target.source] * target.scale
+        elif target.per in df.columns and target.source in df.columns:
+            columns[name] = df[target.source] / df[target.per]
+    return df.assign(**columns)
 
 
 def _with_targets(df: pd.DataFrame, targets: Iterable[str]) -> pd.DataFrame:
-    return df if all(t in df.columns for t in targets) else add_targets(df)
+    return df if all(t in df.columns for t in targets) else add_targets(df, targets)
 
 
 # ---------------------------------------------------------------- splits
 
-def holdout_split(df: pd.DataFrame, protocol: str, settings: LearningSettings) -> tuple[np.ndarray, np.ndarray]:
-    """Positions (into ``df``) of the training part and of the hold-out."""
+def holdout_split(df: pd.DataFrame, protocol: str, settings: LearningSettings,
+                  seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (into ``df``) of the training part and of the hold-out of one split."""
     _check_protocol(protocol)
     _check_columns(df, ["run"], "run")
+    seed = settings.seed if seed is None else seed
     positions = np.arange(len(df))
     if protocol == "random":
-        if len(df) < settings.folds + 1:
+        if len(df) < 2 * settings.folds:
             raise ValueError(f"{len(df)} rows are too few for a hold-out and {settings.folds} folds")
         train, test = train_test_split(positions, test_size=settings.test_fraction,
-                                       random_state=settings.seed, shuffle=True)
-        train, test = np.sort(train), np.sort(test)
-        if len(train) < settings.folds:
-            raise ValueError(f"the random split leaves {len(train)} training rows for "
-                             f"{settings.folds} folds")
-        return train, test
+                                       random_state=seed, shuffle=True)
+        return np.sort(train), np.sort(test)
     runs = df["run"].astype(str).to_numpy()
     n_runs = len(np.unique(runs))
     if n_runs < 2:
         raise ValueError(f"the grouped split needs at least 2 runs, the data hold {n_runs}")
-    splitter = GroupShuffleSplit(n_splits=1, test_size=settings.test_fraction, random_state=settings.seed)
+    splitter = GroupShuffleSplit(n_splits=1, test_size=settings.test_fraction, random_state=seed)
     train, test = next(splitter.split(positions, groups=runs))
-    train_runs = len(np.unique(runs[train]))
-    if train_runs < settings.folds:
-        raise ValueError(f"the grouped split leaves {train_runs} training runs of {n_runs} for "
-                         f"{settings.folds} GroupKFold folds: need more runs or fewer folds")
     return np.sort(train), np.sort(test)
 
 
-def cv_folds(train_df: pd.DataFrame, protocol: str, settings: LearningSettings) -> list:
-    """(fit, validate) position pairs into ``train_df`` for the cross validation."""
-    _check_protocol(protocol)
-    positions = np.arange(len(train_df))
-    if protocol == "random":
-        if len(train_df) < settings.folds:
-            raise ValueError(f"{len(train_df)} training rows are too few for {settings.folds} folds")
-        splitter = KFold(n_splits=settings.folds, shuffle=True, random_state=settings.seed)
-        return [(fit, val) for fit, val in splitter.split(positions)]
-    _check_columns(train_df, ["run"], "run")
-    runs = train_df["run"].astype(str).to_numpy()
+def cv_folds(df: pd.DataFrame, kind: str, settings: LearningSettings) -> list:
+    """(fit, validate) position pairs into ``df`` for one kind of cross validation
+    (a key of CV_KINDS, or a protocol: the search's folds under it)."""
+    kind = _SEARCH_FOLDS.get(kind, kind)
+    if kind not in CV_KINDS:
+        raise ValueError(f"unknown cross validation {kind!r}; choose one of {list(CV_KINDS)}")
+    positions = np.arange(len(df))
+    if kind != "group_kfold":
+        if len(df) < settings.folds:
+            raise ValueError(f"{len(df)} training rows are too few for {settings.folds} folds")
+        shuffled = kind == "kfold_shuffled"
+        splitter = KFold(n_splits=settings.folds, shuffle=shuffled,
+                         random_state=settings.seed if shuffled else None)
+        return list(splitter.split(positions))
+    _check_columns(df, ["run"], "run")
+    runs = df["run"].astype(str).to_numpy()
     n_runs = len(np.unique(runs))
     if n_runs < settings.folds:
-        raise ValueError(f"GroupKFold needs at least {settings.folds} runs for {settings.folds} folds, "
-                         f"the training part holds {n_runs}")
-    return [(fit, val) for fit, val in GroupKFold(n_splits=settings.folds).split(positions, groups=runs)]
+        raise ValueError(f"GroupKFold needs at least {settings.folds} runs for {settings.folds} "
+                         f"folds, the training rows hold {n_runs}")
+    return list(GroupKFold(n_splits=settings.folds).split(positions, groups=runs))
 
 
-# ---------------------------------------------------------------- training
+# ---------------------------------------------------------------- fitting and scoring
 
-def _metrics(actual, predicted) -> dict:
+def metrics_of(actual, predicted) -> dict:
+    """R² (a fraction), MAE and MSE (the target's unit and its square)."""
+    actual, predicted = np.asarray(actual, dtype=float), np.asarray(predicted, dtype=float)
+    if len(actual) < 2:
+        return dict.fromkeys(METRICS, float("nan"))
     return {"r2": float(r2_score(actual, predicted)),
             "mae": float(mean_absolute_error(actual, predicted)),
             "mse": float(mean_squared_error(actual, predicted))}
 
 
+def forest(params: dict, seed: int) -> RandomForestRegressor:
+    return RandomForestRegressor(**params, random_state=seed, n_jobs=1)
+
+
+def fitted(params: dict, df: pd.DataFrame, features, target: str, seed: int):
+    return forest(params, seed).fit(df[list(features)], df[target].to_numpy(dtype=float))
+
+
+def repeated_split_scores(df: pd.DataFrame, target: str, protocol: str, params: dict, features,
+                          settings: LearningSettings) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Test-set R², MAE, MSE of ``settings.repeats`` seeded 80/20 splits (seeds
+    ``seed``, ``seed + 1`` ...): a forest of ``params`` fitted on each 80 % and
+    scored on its 20 %.  Returns the scores (one row per repeat) and the first
+    split's test rows with their predictions."""
+    scores, first = [], None
+    for repeat in range(settings.repeats):
+        train, test = holdout_split(df, protocol, settings, seed=settings.seed + repeat)
+        model = fitted(params, df.iloc[train], features, target, settings.seed)
+        predicted = model.predict(df.iloc[test][list(features)])
+        actual = df[target].to_numpy(dtype=float)[test]
+        scores.append({"repeat": repeat, "test_rows": len(test),
+                       "test_runs": df["run"].iloc[test].nunique(),
+                       "shared_runs": len(set(df["run"].iloc[train]) & set(df["run"].iloc[test])),
+                       **metrics_of(actual, predicted)})
+        if first is None:
+            first = _rows_with(df.iloc[test], actual, predicted)
+    return pd.DataFrame(scores), first
+
+
+def _rows_with(rows: pd.DataFrame, actual, predicted) -> pd.DataFrame:
+    out = pd.DataFrame({"run": rows["run"].astype(str).to_numpy()})
+    for column in ("rock", "step", "strain"):
+        if column in rows.columns:
+            out[column] = rows[column].to_numpy()
+    out["actual"], out["predicted"] = actual, predicted
+    return out
+
+
+def cross_validation_scores(df: pd.DataFrame, target: str, params: dict, features,
+                            settings: LearningSettings, kind: str) -> dict:
+    """metric -> per-fold scores of a forest of ``params`` under one kind of K folds."""
+    per_fold = []
+    for fit, validate in cv_folds(df, kind, settings):
+        model = fitted(params, df.iloc[fit], features, target, settings.seed)
+        per_fold.append(metrics_of(df[target].to_numpy(dtype=float)[validate],
+                                   model.predict(df.iloc[validate][list(features)])))
+    return {name: np.array([fold[name] for fold in per_fold]) for name in METRICS}
+
+
+def conformal_halfwidth(df: pd.DataFrame, target: str, params: dict, features,
+                        settings: LearningSettings, coverage: float | None = None) -> float:
+    """Split-conformal half-width on run groups: the ``ceil((n + 1) coverage) / n``
+    quantile of the absolute out-of-fold residuals under ``GroupKFold`` by run,
+    so that ``prediction ± half-width`` covers ``coverage`` of a new run's rows
+    when runs are exchangeable."""
+    coverage = settings.coverage if coverage is None else coverage
+    residuals = np.empty(len(df))
+    for fit, validate in cv_folds(df, "group_kfold", settings):
+        model = fitted(params, df.iloc[fit], features, target, settings.seed)
+        residuals[validate] = np.abs(df[target].to_numpy(dtype=float)[validate]
+                                     - model.predict(df.iloc[validate][list(features)]))
+    n = len(residuals)
+    level = min(1.0, math.ceil((n + 1) * coverage) / n)
+    return float(np.quantile(residuals, level, method="higher"))
+
+
 def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
-                    settings: LearningSettings | None = None) -> TrainedModel:
-    """Grid-search a Random Forest for ``target`` under ``protocol`` and score it.
+                    settings: LearningSettings | None = None,
+                    feature_set: str = DEFAULT_FEATURE_SET) -> TrainedModel:
+    """Grid-search, score and refit a Random Forest for ``target`` under ``protocol``.
 
     Parameters
     ----------
     train_df : DataFrame
-        Checkpoint rows of the training runs: ``run``, the seven features and
-        the target column (``axial_stress`` in MPa, ``time_to_failure_ms`` in
-        ms; see ``add_targets``).
+        Checkpoint rows of the training runs: ``run``, the features, the target
+        column (or its source, see ``add_targets``) and ``time_to_failure`` (s)
+        when only the rows until failure are learnt.
     target : str
-        A key of ``TARGETS``.
+        A key of ``quantities.ALL_TARGETS``.
     protocol : str
         ``"random"`` (the paper's row-wise split) or ``"grouped"`` (runs kept whole).
     settings : LearningSettings, optional
-        Hold-out share, folds, grid, seed.
+        Hold-out share, folds, grid, seed, repeats, rows, interval coverage.
+    feature_set : str
+        A key of ``quantities.FEATURE_SETS``.
 
     Returns
     -------
     TrainedModel
-        The best forest refitted on the training part, its cross-validation
-        scores (R² as a fraction, MAE and MSE in the target's unit and its
-        square) and its hold-out predictions and scores.  The hold-out is
-        never seen by the search.
+        The best forest refitted on every training row; its test-set scores
+        over the repeated splits, its cross-validation scores (R² as a
+        fraction, MAE and MSE in the target's unit and its square) and its
+        split-conformal half-width.
     """
     settings = settings or LearningSettings()
     _check_protocol(protocol)
-    df = _learning_frame(train_df, target)
-    train_pos, test_pos = holdout_split(df, protocol, settings)
-    train, test = df.iloc[train_pos].reset_index(drop=True), df.iloc[test_pos]
-    folds = cv_folds(train, protocol, settings)
-
-    search = GridSearchCV(RandomForestRegressor(random_state=settings.seed, n_jobs=1),
-                          param_grid=settings.grid, scoring=_SCORING, refit="r2", cv=folds,
-                          n_jobs=settings.n_jobs, error_score="raise")
-    search.fit(train[FEATURES], train[target].to_numpy(dtype=float))
-
-    results, best = search.cv_results_, search.best_index_
-    cv_scores = {name: _SIGN[name] * np.array([results[f"split{k}_test_{name}"][best]
-                                               for k in range(len(folds))])
-                 for name in METRICS}
-    predicted = search.best_estimator_.predict(test[FEATURES])
-    actual = test[target].to_numpy(dtype=float)
-    holdout = pd.DataFrame({"run": test["run"].astype(str).to_numpy()}, index=test.index)
-    for column in ("rock", "step", "strain"):
-        if column in test.columns:
-            holdout[column] = test[column].to_numpy()
-    holdout["actual"] = actual
-    holdout["predicted"] = predicted
-
+    features = feature_list(feature_set)
+    df = learning_rows(train_df, target, features, settings.rows)
+    folds = cv_folds(df, protocol, settings)
+    search = GridSearchCV(forest({}, settings.seed), param_grid=settings.grid, scoring=_SCORING,
+                          refit="r2", cv=folds, n_jobs=settings.n_jobs, error_score="raise")
+    search.fit(df[features], df[target].to_numpy(dtype=float))
+    params = dict(search.best_params_)
+    grid_r2 = search.cv_results_["mean_test_r2"]
+    test_scores, holdout = repeated_split_scores(df, target, protocol, params, features, settings)
+    cv_scores = {kind: cross_validation_scores(df, target, params, features, settings, kind)
+                 for kind in CV_KINDS}
     return TrainedModel(
-        target=target, protocol=protocol, estimator=search.best_estimator_,
-        best_params=dict(search.best_params_), cv_scores=cv_scores,
-        holdout_metrics=_metrics(actual, predicted), holdout=holdout,
-        train_rows=len(train), train_runs=tuple(sorted(train["run"].astype(str).unique())),
-        holdout_runs=tuple(sorted(holdout["run"].unique())),
-        features=tuple(FEATURES), settings=settings)
+        target=target, protocol=protocol, feature_set=feature_set, features=tuple(features),
+        estimator=search.best_estimator_, best_params=params,
+        grid_r2_spread=float(np.max(grid_r2) - np.median(grid_r2)),
+        test_scores=test_scores, cv_scores=cv_scores, holdout=holdout,
+        interval_halfwidth=conformal_halfwidth(df, target, params, features, settings),
+        train_rows=len(df), train_runs=tuple(sorted(df["run"].astype(str).unique())),
+        settings=settings)
+
+
+# ---------------------------------------------------------------- tables of scores
+
+def _formatted(mean: float, std: float) -> str:
+    return f"{mean:.3g} ± {std:.2g}"
 
 
 def metrics_table(models) -> pd.DataFrame:
-    """One row per (target, protocol): CV mean and std of R², MAE, MSE and the hold-out values."""
+    """The paper's Section 3.3 table: per feature set, target and protocol, test-set
+    R², MAE, MSE as mean ± std (ddof 1) over the repeated 80/20 splits."""
     rows = []
     for model in model_list(models):
-        row = {"target": model.target, "protocol": model.protocol}
-        for name, (mean, std) in model.cv_metrics.items():
-            row[f"cv_{name}_mean"], row[f"cv_{name}_std"] = mean, std
-        for name, value in model.holdout_metrics.items():
-            row[f"holdout_{name}"] = value
+        row = {"features": model.feature_set, "target": model.target, "protocol": model.protocol,
+               "repeats": len(model.test_scores)}
+        for name, (mean, std) in model.test_metrics.items():
+            row[f"test_{name}_mean"], row[f"test_{name}_std"] = mean, std
+            row[f"test {name.upper()}"] = _formatted(mean, std)
         row["train_rows"] = model.train_rows
-        row["holdout_rows"] = len(model.holdout)
-        row["holdout_runs"] = len(model.holdout_runs)
-        row["shared_runs"] = len(set(model.train_runs) & set(model.holdout_runs))
+        row["train_runs"] = len(model.train_runs)
+        row["test_rows"] = int(model.test_scores.test_rows.mean())
+        row["shared_runs"] = int(model.test_scores.shared_runs.max())
+        row["grid_r2_spread"] = model.grid_r2_spread
         row["best_params"] = ", ".join(f"{k}={v}" for k, v in sorted(model.best_params.items()))
         rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def cross_validation_table(models) -> pd.DataFrame:
+    """Cross-validation scores of the best parameters (not the test-set scores):
+    K-fold shuffled, unshuffled (scikit-learn's default) and grouped by run."""
+    rows = []
+    for model in model_list(models):
+        for kind in CV_KINDS:
+            row = {"features": model.feature_set, "target": model.target,
+                   "protocol": model.protocol, "cross validation": kind,
+                   "folds": len(model.cv_scores[kind]["r2"])}
+            for name, (mean, std) in model.cv_metrics(kind).items():
+                row[f"cv_{name}_mean"], row[f"cv_{name}_std"] = mean, std
+                row[f"CV {name.upper()}"] = _formatted(mean, std)
+            rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -307,64 +469,83 @@ def _flatten(models) -> list:
 
 def model_list(models) -> list:
     """The TrainedModels in ``models`` (a model, a collection, or nested mappings of them),
-    ordered by target then protocol."""
-    targets, protocols = list(TARGETS), list(PROTOCOLS)
-    return sorted(_flatten(models), key=lambda m: (targets.index(m.target), protocols.index(m.protocol)))
-
-
-def add_predictions(models, df: pd.DataFrame, protocol: str = "random") -> pd.DataFrame:
-    """A copy of ``df`` with ``predicted_<target>`` columns from the ``protocol`` models.
-
-    ``models``: a mapping target -> TrainedModel, or any collection of
-    TrainedModels (those of ``protocol`` are used, one per target).
-    """
-    _check_protocol(protocol)
-    chosen = {}
-    for model in _flatten(models):
-        if model.protocol != protocol:
-            continue
-        if model.target in chosen:
-            raise ValueError(f"two {protocol!r} models for target {model.target!r}")
-        chosen[model.target] = model
-    if not chosen:
-        raise ValueError(f"no {protocol!r} model among those given (choose another with protocol=...)")
-    _check_columns(df, FEATURES, "feature")
-    _check_finite(df, FEATURES)
-    return df.assign(**{f"predicted_{t}": chosen[t].predict(df) for t in _ordered_targets(chosen)})
+    ordered by feature set, target, then protocol."""
+    sets, targets, protocols = list(FEATURE_SETS), list(ALL_TARGETS), list(PROTOCOLS)
+    return sorted(_flatten(models), key=lambda m: (sets.index(m.feature_set),
+                                                   targets.index(m.target),
+                                                   protocols.index(m.protocol)))
 
 
 def _ordered_targets(names) -> list:
-    return [t for t in TARGETS if t in names]
+    return [t for t in ALL_TARGETS if t in names]
 
 
-def verify(models, verification_df: pd.DataFrame) -> pd.DataFrame:
-    """Per verification run, target and protocol: R², MAE, MSE of the trained models.
-
-    ``models``: a mapping target -> {protocol -> TrainedModel} or any
-    collection of TrainedModels.  Target columns are added when missing.
-    """
+def predictions(models, df: pd.DataFrame) -> pd.DataFrame:
+    """Long table of every model's predictions of ``df``'s rows: run, rock, step,
+    strain, features, target, protocol, actual, predicted, lower, upper (the
+    conformal band) and ``until_failure`` (the row is at or before failure)."""
     models = model_list(models)
     if not models:
         raise ValueError("no trained model given")
-    _check_columns(verification_df, ["run"], "run")
-    _check_columns(verification_df, FEATURES, "feature")
-    _check_finite(verification_df, FEATURES)
-    targets = _ordered_targets({m.target for m in models})
-    df = _with_targets(verification_df, targets)
-    _check_finite(df, targets)
-    rows = []
+    _check_columns(df, ["run", "time_to_failure"], "run")
+    df = _with_targets(df, _ordered_targets({m.target for m in models}))
+    parts = []
     for model in models:
         predicted = model.predict(df)
-        for run in sorted(df["run"].astype(str).unique()):
-            mask = (df["run"].astype(str) == run).to_numpy()
-            actual = df[model.target].to_numpy(dtype=float)[mask]
-            row = {"run": run}
-            if "rock" in df.columns:
-                row["rock"] = str(df["rock"].to_numpy()[mask][0])
-            row.update(target=model.target, protocol=model.protocol, checkpoints=int(mask.sum()))
-            row.update(_metrics(actual, predicted[mask]) if mask.sum() >= 2 else
-                       dict.fromkeys(METRICS, float("nan")))
+        part = pd.DataFrame({"run": df["run"].astype(str).to_numpy()})
+        for column in ("rock", "step", "strain"):
+            if column in df.columns:
+                part[column] = df[column].to_numpy()
+        part = part.assign(features=model.feature_set, target=model.target,
+                           protocol=model.protocol, actual=df[model.target].to_numpy(dtype=float),
+                           predicted=predicted, lower=predicted - model.interval_halfwidth,
+                           upper=predicted + model.interval_halfwidth,
+                           until_failure=until_failure(df))
+        parts.append(part)
+    return pd.concat(parts, ignore_index=True)
+
+
+def verify(predicted: pd.DataFrame) -> pd.DataFrame:
+    """Per verification run, feature set, target, protocol and span (whole curve, until
+    failure): R², MAE, MSE and the share of rows inside the interval, as the paper
+    reports verification, run by run."""
+    rows = []
+    keys = ["features", "target", "protocol", "run"]
+    for (features, target, protocol, run), part in predicted.groupby(keys, sort=False):
+        for span in SPANS:
+            chosen = part if span == "whole curve" else part[part.until_failure]
+            row = {"run": run, "rock": str(part["rock"].iloc[0]) if "rock" in part else "",
+                   "features": features, "target": target, "protocol": protocol, "span": span,
+                   "checkpoints": len(chosen), **metrics_of(chosen.actual, chosen.predicted),
+                   "coverage": float(((chosen.actual >= chosen.lower)
+                                      & (chosen.actual <= chosen.upper)).mean())
+                   if len(chosen) else float("nan")}
             rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def verification_summary(table: pd.DataFrame) -> pd.DataFrame:
+    """Median and range of the per-run R² (never a pooled R²), per feature set,
+    target, protocol and span."""
+    grouped = table.groupby(["features", "target", "protocol", "span"], sort=False).r2
+    return grouped.agg(runs="count", median_r2="median", min_r2="min", max_r2="max").reset_index()
+
+
+def coverage_table(models, table: pd.DataFrame) -> pd.DataFrame:
+    """Nominal against achieved coverage of the conformal intervals on the verification
+    runs: the share of rows inside, over all runs and for the worst run."""
+    halfwidth = {(m.feature_set, m.target, m.protocol): (m.interval_halfwidth, m.settings.coverage)
+                 for m in model_list(models)}
+    rows = []
+    for (features, target, protocol, span), part in table.groupby(
+            ["features", "target", "protocol", "span"], sort=False):
+        width, nominal = halfwidth[(features, target, protocol)]
+        weights = part.checkpoints.to_numpy(dtype=float)
+        rows.append({"features": features, "target": target, "protocol": protocol, "span": span,
+                     "nominal": nominal, "half_width": width,
+                     "unit": ALL_TARGETS[target].unit,
+                     "coverage": float(np.average(part.coverage, weights=weights)),
+                     "worst_run": float(part.coverage.min())})
     return pd.DataFrame(rows)
 
 
@@ -398,13 +579,14 @@ def shap_values(model, X: pd.DataFrame, settings: LearningSettings | None = None
 def save_explanation(model: TrainedModel, values: np.ndarray, rows: pd.DataFrame, path) -> Path:
     """Write one model's SHAP values and the rows they explain, atomically."""
     with staged(path) as scratch:
-        joblib.dump({"target": model.target, "values": values, "rows": rows}, scratch)
+        joblib.dump({"target": model.target, "features": model.feature_set, "values": values,
+                     "rows": rows}, scratch)
     return Path(path)
 
 
 def load_explanations(paths) -> dict:
-    """target -> (SHAP values, rows explained), from files of ``save_explanation``."""
-    return {d["target"]: (d["values"], d["rows"]) for d in map(joblib.load, paths)}
+    """(feature set, target) -> (SHAP values, rows explained), from ``save_explanation`` files."""
+    return {(d["features"], d["target"]): (d["values"], d["rows"]) for d in map(joblib.load, paths)}
 
 
 def shap_importance(values: np.ndarray, feature_names) -> pd.Series:
@@ -433,10 +615,15 @@ def load_model(path) -> TrainedModel:
     return model
 
 
-def load_models(paths) -> dict:
-    """The models saved at ``paths``, as target -> protocol -> TrainedModel."""
-    models: dict = {}
-    for path in paths:
-        model = load_model(path)
-        models.setdefault(model.target, {})[model.protocol] = model
-    return models
+def load_models(paths) -> list:
+    """The models saved at ``paths``, in model_list order."""
+    return model_list([load_model(path) for path in paths])
+
+
+def best_params(models, target: str, protocol: str, feature_set: str = DEFAULT_FEATURE_SET) -> dict:
+    """The search's best parameters of one model among ``models``."""
+    for model in model_list(models):
+        if (model.target, model.protocol, model.feature_set) == (target, protocol, feature_set):
+            return dict(model.best_params)
+    raise ValueError(f"no {feature_set!r} model of {target!r} under {protocol!r} among those given")
+

@@ -14,3 +14,10 @@ VERIFICATION_R2 = {
                            "test41": 0.8981, "test12": 0.3674, "test22": 0.7611,
                            "test32": -1.08, "test42": 0.8981},
 }
+
+# Section 3.4 (Fig. 11): the ranks of mean |SHAP| the text names, in the paper's
+# feature names (its bonds ratio contributes nothing: last of seven)
+SHAP_RANKS = {
+    "axial_stress": {"vy_std": 1, "vx_std": 2, "vz_std": 3, "bonds": 7},
+    "time_to_failure_ms": {"vx_std": 1, "bonds": 7},
+}

@@ -5,7 +5,7 @@ cylinder (or takes a packed one), renders ``liggghts_templates/compression.in``,
 runs the engine and leaves in the run folder
 
 - ``checkpoints.parquet``: one row per checkpoint (step, time, platen
-  displacement, axial strain and stress, lateral strain, the seven features,
+  displacement, axial strain and stress, lateral strain, the seven features and the window statistics,
   broken bonds, time to failure);
 - ``macro.json``: E, UCS, Poisson's ratio, critical strain, failure time, and
   what the run was (particles, bonds, time step, wall time, parameters).
@@ -57,7 +57,7 @@ def build_sample(sample: Sample, data_file: Path) -> dict:
 
 
 def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: MicroParameters,
-                            loading: Loading) -> Path:
+                            loading: Loading, window_samples: int | None = None) -> Path:
     folder = Path(folder)
     half_width = 1.5 * sample.radius
     write_platen_stl(folder / "top.stl", half_width, sample.height, "top")
@@ -83,7 +83,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "top_stl": "top.stl", "bottom_stl": "bottom.stl",
         "height": sample.height, "cross_section": sample.cross_section,
         "checkpoint_every": loading.checkpoint_every, "dt_fraction": loading.dt_fraction,
-        **window_sampling(loading.checkpoint_every),
+        **window_sampling(loading.checkpoint_every, window_samples or WINDOW_SAMPLES),
         "platen_speed": loading.platen_speed, "ramp_steps": loading.ramp_steps,
         "checkpoint_file": "checkpoints.txt",
         "final_state": _final_state_commands(loading.particle_dumps),
@@ -98,10 +98,10 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
 WINDOW_SAMPLES = 100  # samples of the window statistics per checkpoint interval
 
 
-def window_sampling(checkpoint_every: int) -> dict:
+def window_sampling(checkpoint_every: int, samples: int = WINDOW_SAMPLES) -> dict:
     """Every how many steps, and how often, the window statistics sample a checkpoint
-    interval: WINDOW_SAMPLES times when it divides the interval, else every step."""
-    every = checkpoint_every // WINDOW_SAMPLES if checkpoint_every % WINDOW_SAMPLES == 0 else 1
+    interval: ``samples`` times when that divides the interval, else every step."""
+    every = checkpoint_every // samples if checkpoint_every % samples == 0 else 1
     return {"window_every": every, "window_samples": checkpoint_every // every}
 
 
@@ -120,7 +120,8 @@ def read_checkpoints(path: Path) -> pd.DataFrame:
 
 def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
                     *, ranks: int = 1, launcher: str = "mpirun", timeout: float | None = None,
-                    labels: dict | None = None, binary: Path | None = None) -> RunResult:
+                    labels: dict | None = None, binary: Path | None = None,
+                    window_samples: int | None = None) -> RunResult:
     """Pack, bond and compress one sample in LIGGGHTS until it has failed.
 
     Parameters
@@ -143,6 +144,9 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
         ``macro.json``.
     binary : Path, optional
         The LIGGGHTS binary; by default the one built from the current sources.
+    window_samples : int, optional
+        Samples of the window statistics per checkpoint interval (default
+        WINDOW_SAMPLES; the window benchmark compares it with 1).
 
     Returns
     -------
@@ -166,7 +170,7 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     for finished in ("checkpoints.parquet", "macro.json"):
         (folder / finished).unlink(missing_ok=True)
     stats = build_sample(sample, folder / "sample.data")
-    deck = render_compression_deck(folder, sample, stats, micro, loading)
+    deck = render_compression_deck(folder, sample, stats, micro, loading, window_samples)
     (folder / "checkpoints.txt").unlink(missing_ok=True)
     started = time.perf_counter()
     log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout, binary=binary)

@@ -86,23 +86,29 @@ def _mean_std(mean: float, std: float, scale: float = 1.0) -> str:
 
 def paper_vs_failcast(metrics: pd.DataFrame, verification: pd.DataFrame, summaries: list[dict],
                       config: dict) -> pd.DataFrame:
-    """Section 3.3 metrics, verification R² per test, and each rock's macro-properties."""
+    """Like beside like: the paper's Section 3.3 test-set metrics beside our test-set
+    metrics (mean ± std over repeated splits, the paper's seven features), its
+    Section 3.5 verification R² beside ours per run (until failure, as the paper
+    predicts), and each rock's macro-properties."""
     from failcast import paper
 
     rows = []
+    metrics = metrics[metrics.features == "paper"]
     for target, reported in paper.TEST_METRICS.items():
         for metric, (mean, std) in reported.items():
-            row = {"section": "3.3 test metrics", "item": f"{target} {metric.upper()}",
+            row = {"section": "3.3 test-set metrics", "item": f"{target} {metric.upper()}",
                    "paper": _mean_std(mean, std)}
             for protocol in ("random", "grouped"):
                 found = metrics[(metrics.target == target) & (metrics.protocol == protocol)]
                 row[f"failcast ({protocol} split)"] = (
-                    _mean_std(found[f"cv_{metric}_mean"].iloc[0], found[f"cv_{metric}_std"].iloc[0])
+                    _mean_std(found[f"test_{metric}_mean"].iloc[0], found[f"test_{metric}_std"].iloc[0])
                     if len(found) else "")
             rows.append(row)
+    verification = verification[(verification.features == "paper")
+                                & (verification.span == "until failure")]
     for target, reported in paper.VERIFICATION_R2.items():
         for test, value in reported.items():
-            row = {"section": "3.5 verification R²", "item": f"{target} {test}",
+            row = {"section": "3.5 verification R² (until failure)", "item": f"{target} {test}",
                    "paper": f"{value:.3g}"}
             for protocol in ("random", "grouped"):
                 found = verification[(verification.target == target)

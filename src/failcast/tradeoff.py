@@ -244,17 +244,17 @@ def pareto_figure(table: pd.DataFrame, path: Path, tolerance: float) -> Path:
 
 def learning_curve(training: pd.DataFrame, verification: pd.DataFrame,
                    runs_per_rock: list[int], strides: list[int], seed: int = 0) -> pd.DataFrame:
-    """R² on the verification runs of forests trained on fewer runs or sparser checkpoints.
+    """Per-run verification R² (median, smallest, largest) of forests trained on fewer
+    runs or sparser checkpoints, rows until failure, as the paper verifies run by run.
 
     A fixed forest (no grid search) keeps the comparison about the data alone.
     """
-    from sklearn.ensemble import RandomForestRegressor
-    from sklearn.metrics import r2_score
-
-    from failcast.learning import add_targets
+    from failcast.learning import add_targets, fitted, metrics_of, until_failure
     from failcast.quantities import TARGETS
 
-    training, verification = add_targets(training), add_targets(verification)
+    training, verification = add_targets(training, TARGETS), add_targets(verification, TARGETS)
+    training = training[until_failure(training)]
+    verification = verification[until_failure(verification)]
     rows = []
     for count in runs_per_rock:
         kept_runs = [run for _, runs in training.groupby("rock").run
@@ -264,10 +264,12 @@ def learning_curve(training: pd.DataFrame, verification: pd.DataFrame,
             subset = subset[subset.groupby("run").cumcount() % stride == 0]
             row = {"runs_per_rock": count, "checkpoint_stride": stride, "rows": len(subset)}
             for target in TARGETS:
-                forest = RandomForestRegressor(n_estimators=100, min_samples_leaf=2,
-                                               random_state=seed, n_jobs=1)
-                forest.fit(subset[FEATURES], subset[target])
-                row[f"{target}_r2"] = r2_score(verification[target],
-                                               forest.predict(verification[FEATURES]))
+                forest = fitted({"n_estimators": 100, "min_samples_leaf": 2}, subset, FEATURES,
+                                target, seed)
+                per_run = [metrics_of(run[target], forest.predict(run[FEATURES]))["r2"]
+                           for _, run in verification.groupby("run")]
+                row.update({f"{target}_median_r2": float(np.median(per_run)),
+                            f"{target}_min_r2": float(np.min(per_run)),
+                            f"{target}_max_r2": float(np.max(per_run))})
             rows.append(row)
     return pd.DataFrame(rows)

@@ -2,7 +2,7 @@
 # function and every list of outputs more than one rule takes.
 from failcast import config as configuration
 from failcast import engine, study, tradeoff
-from failcast.quantities import PROTOCOLS, TARGETS
+from failcast.quantities import FEATURE_SETS, PROTOCOLS, TARGETS
 
 configuration.validate(config)
 RUNS = study.plan(config)
@@ -18,6 +18,7 @@ wildcard_constraints:
     split="|".join(SPLITS),
     target="|".join(TARGETS),
     protocol="|".join(PROTOCOLS),
+    features="|".join(FEATURE_SETS),
     point="|".join(SWEEP_POINTS),
     seed=r"\d+",
 
@@ -79,16 +80,28 @@ def dataset_of(split):
 
 
 def all_models(wildcards):
-    return expand(rules.train.output.model, target=TARGETS, protocol=PROTOCOLS)
+    return expand(
+        rules.train.output.model,
+        features=FEATURE_SETS,
+        target=TARGETS,
+        protocol=PROTOCOLS,
+    )
 
 
 def explained_model(wildcards):
     """SHAP explains the model of the paper's protocol."""
-    return rules.train.output.model.format(target=wildcards.target, protocol="random")
+    return rules.train.output.model.format(
+        features=wildcards.features, target=wildcards.target, protocol="random"
+    )
 
 
 def all_explanations(wildcards):
-    return expand(rules.shap.output.values, target=TARGETS)
+    return expand(rules.shap.output.values, features=FEATURE_SETS, target=TARGETS)
+
+
+def moving_window_table(wildcards):
+    """The run the moving-window figure is drawn from: the first training run."""
+    return run_tables(runs_of("training"))[0]
 
 
 # ---- figures and tables
@@ -134,9 +147,13 @@ def final_outputs():
         [o for rock in ROCKS for o in rock_outputs(rock)]
         + expand(rules.rock_table.output.csv, rock=ROCKS)
         + list(rules.metrics.output)
-        + [rules.verify.output.table, rules.verify.output.csv]
+        + [o for name, o in rules.verify.output.items() if name != "predictions"]
+        + list(rules.failure_definitions.output)
+        + list(rules.feature_sets.output)
+        + list(rules.transfer.output)
         + list(rules.paper_vs_failcast.output)
         + list(rules.learning_figures.output)
+        + list(rules.moving_window_figure.output)
     )
 
 

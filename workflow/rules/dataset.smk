@@ -1,4 +1,5 @@
-# The checkpoints of all runs of a split in one table.
+# The checkpoints of all runs of a split in one table, labelled with their
+# failure times and rock descriptors.
 
 
 rule dataset:
@@ -8,5 +9,8 @@ rule dataset:
         table="results/dataset/{split}.parquet",
     log:
         "logs/dataset/{split}.log",
+    params:
+        rocks=config["rocks"],  # the rock descriptors
+        failure=config["learning"]["failure"],
     script:
         "../scripts/dataset.py"

@@ -47,6 +47,21 @@ rule rock_table:
         "../scripts/rock_table.py"
 
 
+rule moving_window_figure:
+    input:
+        table=moving_window_table,
+    output:
+        figure=report(
+            "results/figures/moving_window.png",
+            caption="../report/moving_window.rst",
+            category="Learning",
+        ),
+    log:
+        "logs/figures/moving_window.log",
+    script:
+        "../scripts/moving_window_figure.py"
+
+
 rule learning_figures:
     input:
         models=all_models,
@@ -58,7 +73,11 @@ rule learning_figures:
             caption="../report/predicted_vs_actual.rst",
             category="Learning",
         ),
-        shap=report("results/figures/shap.png", caption="../report/shap.rst", category="Learning"),
+        shap=report(
+            expand("results/figures/shap_{features}.png", features=FEATURE_SETS),
+            caption="../report/shap.rst",
+            category="Learning",
+        ),
         verification_as=report(
             "results/figures/verification_axial_stress.png",
             caption="../report/verification.rst",

@@ -1,4 +1,4 @@
-"""Snakemake: the checkpoints of all runs of a split in one table."""
+"""Snakemake: the checkpoints of all runs of a split in one table, labelled."""
 
 import sys
 
@@ -7,4 +7,7 @@ sys.stderr = open(snakemake.log[0], "w")
 from failcast.atomic import write_parquet
 from failcast.dataset import assemble
 
-write_parquet(assemble(snakemake.input.tables), snakemake.output.table)
+write_parquet(
+    assemble(snakemake.input.tables, snakemake.params.rocks, snakemake.params.failure),
+    snakemake.output.table,
+)

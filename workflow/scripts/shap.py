@@ -1,4 +1,4 @@
-"""Snakemake: SHAP values of one target's model on the training checkpoints."""
+"""Snakemake: SHAP values of one model on the training checkpoints it learnt from."""
 
 import sys
 
@@ -9,5 +9,11 @@ import pandas as pd
 from failcast import learning
 
 model = learning.load_model(snakemake.input.model)
-values, rows = learning.shap_values(model, pd.read_parquet(snakemake.input.dataset))
-learning.save_explanation(model, values, rows, snakemake.output.values)
+rows = learning.learning_rows(
+    pd.read_parquet(snakemake.input.dataset),
+    model.target,
+    model.features,
+    model.settings.rows,
+)
+values, explained = learning.shap_values(model, rows)
+learning.save_explanation(model, values, explained, snakemake.output.values)

@@ -1,4 +1,4 @@
-"""Snakemake: grid-search and score one target's Random Forest under one protocol."""
+"""Snakemake: grid-search, score and refit one model (feature set, target, protocol)."""
 
 import sys
 
@@ -9,9 +9,10 @@ import pandas as pd
 from failcast import learning
 
 model = learning.train_and_score(
-    learning.add_targets(pd.read_parquet(snakemake.input.dataset)),
+    pd.read_parquet(snakemake.input.dataset),
     snakemake.wildcards.target,
     snakemake.wildcards.protocol,
     learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads),
+    feature_set=snakemake.wildcards.features,
 )
 learning.save_model(model, snakemake.output.model)

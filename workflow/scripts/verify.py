@@ -1,4 +1,4 @@
-"""Snakemake: the trained models' predictions of the verification runs, and their scores."""
+"""Snakemake: every model's predictions of the verification runs, scored run by run."""
 
 import sys
 
@@ -10,11 +10,26 @@ from failcast import learning, tables
 from failcast.atomic import write_parquet
 
 models = learning.load_models(snakemake.input.models)
-verification = pd.read_parquet(snakemake.input.dataset)
-write_parquet(learning.add_predictions(models, verification), snakemake.output.predictions)
+predicted = learning.predictions(models, pd.read_parquet(snakemake.input.dataset))
+write_parquet(predicted, snakemake.output.predictions)
+per_run = learning.verify(predicted)
+trained_on = f"forests refitted on all {len(models[0].train_runs)} training runs"
 tables.write_table(
-    learning.verify(models, verification),
+    per_run,
     snakemake.output.table,
     snakemake.output.csv,
-    "Verification runs: models trained on the 40 training runs",
+    f"Verification runs, run by run: {trained_on} (each protocol's best parameters)",
+)
+tables.write_table(
+    learning.verification_summary(per_run),
+    snakemake.output.summary,
+    snakemake.output.summary_csv,
+    f"Verification: median and range of the per-run R², {trained_on}",
+)
+tables.write_table(
+    learning.coverage_table(models, per_run),
+    snakemake.output.intervals,
+    snakemake.output.intervals_csv,
+    "Prediction intervals (split conformal, folds grouped by run): coverage of the "
+    "verification runs' rows",
 )

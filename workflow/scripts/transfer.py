@@ -1,0 +1,22 @@
+"""Snakemake: pooled, rock-described and per-rock forests; leave one rock out."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import pandas as pd
+
+from failcast import comparisons, learning, tables
+
+settings = learning.LearningSettings(**snakemake.params.learning)
+tables.write_table(
+    comparisons.transfer(
+        pd.read_parquet(snakemake.input.training),
+        pd.read_parquet(snakemake.input.verification),
+        learning.load_models(snakemake.input.models),
+        settings,
+    ),
+    snakemake.output.table,
+    snakemake.output.csv,
+    f"Transfer across rocks ({settings.repeats} splits; rows {settings.rows})",
+)
