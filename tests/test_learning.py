@@ -248,32 +248,36 @@ def test_verification_is_per_run_over_both_spans(models):
 
 
 def test_conformal_intervals_reach_their_coverage_on_exchangeable_groups():
-    """Each group (run) has its own offset the features cannot see: residuals of
-    rows of seen runs understate the error on a new run; run-grouped folds do not."""
+    """Each group (run) has its own offset, and a fingerprint feature (as neighbouring
+    checkpoints of one run share their state): residuals of rows of seen runs
+    understate the error on a new run; run-grouped folds do not."""
+    from sklearn.model_selection import KFold, cross_val_predict
+
     rng = np.random.default_rng(5)
 
     def groups(count, start):
         frames = []
         for g in range(count):
             x = rng.uniform(0, 10, 30)
-            offset = rng.normal(0, 2.0)
             frames.append(pd.DataFrame({"run": f"g{start + g}", "x": x,
-                                        "y": np.sin(x) * 5 + offset + rng.normal(0, 0.3, 30)}))
+                                        "fingerprint": rng.uniform(0, 1) + rng.normal(0, 1e-3, 30),
+                                        "y": np.sin(x) * 5 + rng.normal(0, 3.0)
+                                        + rng.normal(0, 0.3, 30)}))
         return pd.concat(frames, ignore_index=True)
 
+    features = ["x", "fingerprint"]
     train, new = groups(40, 0), groups(300, 1000)
     settings = LearningSettings(folds=5, seed=0, coverage=0.9)
     params = {"n_estimators": 50, "min_samples_leaf": 5}
-    width = learning.conformal_halfwidth(train, "y", params, ["x"], settings)
-    model = learning.fitted(params, train, ["x"], "y", 0)
-    covered = np.abs(new.y - model.predict(new[["x"]])) <= width
-    assert 0.86 <= covered.mean() <= 0.95
+    width = learning.conformal_halfwidth(train, "y", params, features, settings)
+    model = learning.fitted(params, train, features, "y", 0)
+    error = np.abs(new.y - model.predict(new[features]))
+    assert 0.86 <= (error <= width).mean() <= 0.95
     # the same recipe on row-wise folds covers far less of a new run
-    rowwise = learning.forest(params, 0)
-    from sklearn.model_selection import cross_val_predict
-    residual = np.abs(train.y - cross_val_predict(rowwise, train[["x"]], train.y, cv=5))
-    naive = np.quantile(residual, 0.9)
-    assert (np.abs(new.y - model.predict(new[["x"]])) <= naive).mean() < 0.8
+    out_of_fold = cross_val_predict(learning.forest(params, 0), train[features], train.y,
+                                    cv=KFold(5, shuffle=True, random_state=0))
+    rowwise = np.quantile(np.abs(train.y - out_of_fold), 0.9)
+    assert (error <= rowwise).mean() < 0.8
 
 
 def test_coverage_table_weighs_runs_by_their_rows(models):

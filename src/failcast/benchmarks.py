@@ -101,9 +101,15 @@ SETTINGS_STEPS = [
 
 def timed_run(folder: Path, loading: Loading, binary: Path | None,
               window_samples: int | None = None) -> dict:
-    """One compression of the dense cylinder: its cost and its result."""
+    """One compression of the dense cylinder: its cost and its result.
+
+    Besides LIGGGHTS' loop (wall) times, the engine's CPU time (user and system,
+    from the operating system's account of finished child processes): on a
+    shared machine wall times follow the load, CPU times far less."""
+    cpu_before = _children_cpu_seconds()
     result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary,
                              window_samples=window_samples)
+    cpu_seconds = _children_cpu_seconds() - cpu_before
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]
     before = [s for s in segments if s["end_step"] <= peak]
@@ -116,9 +122,18 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None,
         "wall_time_s": round(result.summary["wall_time"], 2),
         "us_per_particle_step_before_peak": round(cost_per_particle_step(before), 4),
         "us_per_particle_step_after_peak": round(cost_per_particle_step(after), 4),
+        "cpu_us_per_particle_step": round(1e6 * cpu_seconds / sum(s["steps"] * s["atoms"]
+                                                                for s in segments), 4),
         "youngs_modulus_GPa": round(result.summary["youngs_modulus"] / 1e9, 3),
         "ucs_MPa": round(result.summary["ucs"] / 1e6, 2),
     }
+
+
+def _children_cpu_seconds() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
@@ -146,12 +161,12 @@ def window_benchmark(folder: Path) -> dict:
                                                          None, samples)
             for samples in (1, WINDOW_SAMPLES)}
     once, full = runs.values()
-    extra = {f"extra_us_per_particle_step_{phase}": round(
-        full[f"us_per_particle_step_{phase}"] - once[f"us_per_particle_step_{phase}"], 4)
-        for phase in ("before_peak", "after_peak")}
+    extra = {f"extra_{key}": round(full[key] - once[key], 4)
+             for key in ("us_per_particle_step_before_peak", "us_per_particle_step_after_peak",
+                         "cpu_us_per_particle_step")}
     return {"runs": runs, **extra,
-            "extra_share_before_peak": round(extra["extra_us_per_particle_step_before_peak"]
-                                             / once["us_per_particle_step_before_peak"], 4)}
+            "extra_cpu_share": round(extra["extra_cpu_us_per_particle_step"]
+                                     / once["cpu_us_per_particle_step"], 4)}
 
 
 def stability_benchmark(folder: Path) -> dict:

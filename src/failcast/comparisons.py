@@ -132,10 +132,12 @@ def failure_definitions(training: pd.DataFrame, verification: pd.DataFrame, mode
 
 def chosen_failure_definition(table: pd.DataFrame) -> str:
     """The rule the README states: among the definitions that place the main crack
-    after the peak, are reached by every run and never move when a run stops
-    earlier, the one with the highest grouped test-set R² (rows until failure)."""
+    after the peak, are reached by every run, never move when a run stops earlier
+    and never fall on a run's last checkpoint (where the stop rule ended it), the
+    one with the highest grouped test-set R² (rows until failure)."""
     rows = table[(table.rows == "until_failure") & (table.definition != "peak")
-                 & (table.runs_moved_by_earlier_stop == 0.0)]
+                 & (table.runs_moved_by_earlier_stop == 0.0)
+                 & (table.failure_at_last_checkpoint == 0.0)]
     rows = rows[rows.runs_with_event.map(lambda text: text.split(" of ")[0] == text.split(" of ")[1])]
     if not len(rows):
         raise ValueError("no failure definition is reached by every run and independent of the stop")
