@@ -84,3 +84,12 @@ def test_a_level_never_crossed_and_an_unknown_definition_are_named():
     with pytest.raises(ValueError, match="most_breaks"):
         failure_time(table, "main_crack")
     assert set(FAILURE_DEFINITIONS) >= {"peak", "largest_drop", "stress_below_80", "most_breaks"}
+
+
+def test_the_config_schema_offers_exactly_the_defined_failures_and_row_choices():
+    from failcast.learning import ROWS
+    from failcast.schema import schema
+
+    learning = schema()["properties"]["learning"]["properties"]
+    assert set(learning["failure"]["enum"]) == set(FAILURE_DEFINITIONS)
+    assert set(learning["rows"]["enum"]) == set(ROWS)

@@ -23,6 +23,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
+from failcast.schema import default
+
 LINEAR_WINDOW = (0.1, 0.5)
 
 
@@ -69,7 +71,7 @@ FAILURE_DEFINITIONS = {
     "stress_below_80": "the first time after the peak that the stress falls below 80 % of it, "
                        "interpolated linearly between checkpoints",
 }
-DEFAULT_FAILURE = "stress_below_80"
+DEFAULT_FAILURE = default("learning", "failure")  # the config schema's, chosen with the table
 
 
 def failure_time(checkpoints: pd.DataFrame, definition: str = DEFAULT_FAILURE) -> float:
