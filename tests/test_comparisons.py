@@ -1,0 +1,91 @@
+"""The comparison tables' pieces on synthetic data whose answer is known."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from failcast import comparisons
+from test_learning import synthetic_runs
+
+
+@pytest.fixture(scope="module")
+def data():
+    return synthetic_runs(n_runs=12, n_checkpoints=30, seed=2)
+
+
+def test_leaving_one_rock_out_never_trains_on_the_held_out_rock(data):
+    folds = comparisons.leave_one_rock_out(data)
+    assert [rock for rock, _, _ in folds] == ["rock1", "rock2", "rock3", "rock4"]
+    for rock, train, test in folds:
+        assert rock not in set(data.rock.iloc[train])
+        assert set(data.rock.iloc[test]) == {rock}
+        assert len(train) + len(test) == len(data)
+    with pytest.raises(ValueError, match="two rocks"):
+        comparisons.leave_one_rock_out(data[data.rock == "rock1"])
+
+
+def test_a_rock_the_forest_never_saw_is_not_predicted_from_its_own_rows():
+    """The target is a rock constant that only the rock's own rows reveal (a
+    fingerprint feature): leave-one-rock-out must fail where a pooled split succeeds."""
+    rng = np.random.default_rng(0)
+    frames = []
+    for index, rock in enumerate(["rock1", "rock2", "rock3", "rock4"]):
+        for run in range(3):
+            frames.append(pd.DataFrame({
+                "run": f"{rock}_train{run}", "rock": rock,
+                **{name: rng.normal(0, 1, 20) for name in comparisons.FEATURES},
+                "axial_stress": 100.0 * index + rng.normal(0, 1, 20)}))
+    df = pd.concat(frames, ignore_index=True)
+    df["vx_mean"] = df.rock.str[-1].astype(float) + rng.normal(0, 0.01, len(df))
+    params = {"n_estimators": 20}
+    pooled = comparisons.fit_predict("pooled", df.iloc[::2], df.iloc[1::2], "axial_stress", params, 0)
+    assert np.corrcoef(pooled, df.axial_stress.iloc[1::2])[0, 1] > 0.99
+    for rock, train, test in comparisons.leave_one_rock_out(df):
+        predicted = comparisons.fit_predict("pooled", df.iloc[train], df.iloc[test],
+                                            "axial_stress", params, 0)
+        truth = df.axial_stress.iloc[test].mean()
+        if rock in ("rock1", "rock4"):  # outside the range seen: no forest extrapolates
+            assert abs(predicted.mean() - truth) > 50
+
+
+def test_per_rock_forests_see_only_their_rock(data):
+    train, test = data.iloc[::2], data.iloc[1::2]
+    predicted = comparisons.fit_predict("per rock", train, test, "axial_stress",
+                                        {"n_estimators": 10}, 0)
+    assert np.isfinite(predicted).all() and len(predicted) == len(test)
+    with pytest.raises(ValueError, match="rock4"):
+        comparisons.fit_predict("per rock", train[train.rock != "rock4"], test, "axial_stress",
+                                {"n_estimators": 10}, 0)
+
+
+def test_dimensionless_predictions_convert_back_from_what_is_known():
+    rows = pd.DataFrame({"rock_ucs": [100e6, 50e6], "time": [1e-3, 2e-3]})
+    np.testing.assert_allclose(comparisons.absolute("stress_over_ucs", [0.5, 1.0], rows), [50, 50])
+    # t / t_f = 0.5 at t = 1 ms: t_f = 2 ms, 1 ms to go
+    np.testing.assert_allclose(comparisons.absolute("time_over_failure_time", [0.5, 0.8], rows),
+                               [1.0, 0.5])
+
+
+def test_a_failure_on_the_last_checkpoint_is_counted_and_an_earlier_stop_is_seen():
+    time = np.arange(1, 21) * 1e-5
+    stress = np.where(np.arange(20) <= 10, np.arange(20), 20 - 1.5 * (np.arange(20) - 10)) * 1e6
+    run = pd.DataFrame({"run": "r", "step": np.arange(1, 21) * 1000, "time": time, "stress": stress,
+                        "broken_bonds": np.r_[np.zeros(19), 100.0]})
+    from failcast.dataset import labelled
+
+    table = labelled(run, "stress_below_80")
+    legacy = comparisons.stop_dependence(table, "most_breaks")
+    assert legacy["failure_at_last_checkpoint"] == 1.0
+    assert legacy["runs_moved_by_earlier_stop"] == 1.0  # cut at 0.7 x peak, the burst is gone
+    robust = comparisons.stop_dependence(table, "stress_below_80")
+    assert robust == {"runs_moved_by_earlier_stop": 0.0, "mean_move_intervals": 0.0,
+                      "failure_at_last_checkpoint": 0.0}
+
+
+def test_tables_of_several_designs_stand_one_under_the_other():
+    table = pd.DataFrame({"target": ["a"], "r2": [0.5]})
+    both = comparisons.across_designs({"paper": table, "generalise": table.assign(r2=0.4)})
+    assert list(both.columns) == ["design", "target", "r2"]
+    assert list(both.design) == ["paper", "generalise"]
