@@ -120,7 +120,7 @@ def failure_definitions(training: pd.DataFrame, verification: pd.DataFrame, mode
                 row[f"test R² ({protocol})"] = _mean_std_text(scores.r2)
                 row[f"test_r2_{protocol}_mean"] = float(scores.r2.mean())
             forest = learning.fitted(learning.best_params(models, TTF, "random"), train, FEATURES,
-                                     TTF, settings.seed)
+                                     TTF, settings.seed, settings.n_jobs)
             checked = verify_all[learning.until_failure(verify_all)]
             per_run = _per_run_r2(checked, forest.predict(checked[FEATURES]), TTF)
             row.update({"verification median R² (until failure)": float(per_run.median()),
@@ -206,19 +206,20 @@ def absolute(target: str, predicted, rows: pd.DataFrame) -> np.ndarray:
 
 
 def fit_predict(variant: str, train: pd.DataFrame, test: pd.DataFrame, target: str, params: dict,
-                seed: int) -> np.ndarray:
+                seed: int, n_jobs: int = 1) -> np.ndarray:
     """Predictions of ``test`` by the variant's forest(s) fitted on ``train``; per rock,
     each rock's rows by a forest of that rock's training rows alone."""
     features = TRANSFER_VARIANTS[variant]
     if variant != "per rock":
-        return learning.fitted(params, train, features, target, seed).predict(test[features])
+        return learning.fitted(params, train, features, target, seed, n_jobs).predict(test[features])
     predicted = np.full(len(test), np.nan)
     for rock, rows in test.groupby("rock"):
         own = train[train.rock == rock]
         if not len(own):
             raise ValueError(f"per-rock forest: no training row of {rock}")
         where = test.index.get_indexer(rows.index)
-        predicted[where] = learning.fitted(params, own, features, target, seed).predict(rows[features])
+        predicted[where] = learning.fitted(params, own, features, target, seed,
+                                           n_jobs).predict(rows[features])
     return predicted
 
 
@@ -254,19 +255,19 @@ def transfer(training: pd.DataFrame, verification: pd.DataFrame, models,
                         fit, test = learning.holdout_split(train, protocol, settings,
                                                            seed=settings.seed + repeat)
                         predicted = fit_predict(variant, train.iloc[fit], train.iloc[test], target,
-                                                params, settings.seed)
+                                                params, settings.seed, settings.n_jobs)
                         scores.append(metrics_of(train[target].iloc[test], predicted)["r2"])
                     row[f"test R² ({protocol})"] = _mean_std_text(scores)
                 if variant != "per rock":
                     held_out = {}
                     for rock, fit, test in leave_one_rock_out(train):
                         predicted = fit_predict(variant, train.iloc[fit], train.iloc[test], target,
-                                                params, settings.seed)
+                                                params, settings.seed, settings.n_jobs)
                         held_out[rock] = metrics_of(train[target].iloc[test], predicted)["r2"]
                     row["leave one rock out R² (mean)"] = float(np.mean(list(held_out.values())))
                     row["leave one rock out R² per rock"] = ", ".join(
                         f"{rock} {value:.2f}" for rock, value in held_out.items())
-                predicted = fit_predict(variant, train, checked, target, params, settings.seed)
+                predicted = fit_predict(variant, train, checked, target, params, settings.seed, settings.n_jobs)
                 row["verification median R² (until failure)"] = float(
                     _per_run_r2(checked, predicted, target).median())
                 if kind == "dimensionless":

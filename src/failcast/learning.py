@@ -294,12 +294,13 @@ def metrics_of(actual, predicted) -> dict:
             "mse": float(mean_squared_error(actual, predicted))}
 
 
-def forest(params: dict, seed: int) -> RandomForestRegressor:
-    return RandomForestRegressor(**params, random_state=seed, n_jobs=1)
+def forest(params: dict, seed: int, n_jobs: int = 1) -> RandomForestRegressor:
+    """A seeded forest; its trees, and so its predictions, do not depend on ``n_jobs``."""
+    return RandomForestRegressor(**params, random_state=seed, n_jobs=n_jobs)
 
 
-def fitted(params: dict, df: pd.DataFrame, features, target: str, seed: int):
-    return forest(params, seed).fit(df[list(features)], df[target].to_numpy(dtype=float))
+def fitted(params: dict, df: pd.DataFrame, features, target: str, seed: int, n_jobs: int = 1):
+    return forest(params, seed, n_jobs).fit(df[list(features)], df[target].to_numpy(dtype=float))
 
 
 def repeated_split_scores(df: pd.DataFrame, target: str, protocol: str, params: dict, features,
@@ -311,7 +312,7 @@ def repeated_split_scores(df: pd.DataFrame, target: str, protocol: str, params: 
     scores, first = [], None
     for repeat in range(settings.repeats):
         train, test = holdout_split(df, protocol, settings, seed=settings.seed + repeat)
-        model = fitted(params, df.iloc[train], features, target, settings.seed)
+        model = fitted(params, df.iloc[train], features, target, settings.seed, settings.n_jobs)
         predicted = model.predict(df.iloc[test][list(features)])
         actual = df[target].to_numpy(dtype=float)[test]
         scores.append({"repeat": repeat, "test_rows": len(test),
@@ -337,7 +338,7 @@ def cross_validation_scores(df: pd.DataFrame, target: str, params: dict, feature
     """metric -> per-fold scores of a forest of ``params`` under one kind of K folds."""
     per_fold = []
     for fit, validate in cv_folds(df, kind, settings):
-        model = fitted(params, df.iloc[fit], features, target, settings.seed)
+        model = fitted(params, df.iloc[fit], features, target, settings.seed, settings.n_jobs)
         per_fold.append(metrics_of(df[target].to_numpy(dtype=float)[validate],
                                    model.predict(df.iloc[validate][list(features)])))
     return {name: np.array([fold[name] for fold in per_fold]) for name in METRICS}
@@ -352,7 +353,7 @@ def conformal_halfwidth(df: pd.DataFrame, target: str, params: dict, features,
     coverage = settings.coverage if coverage is None else coverage
     residuals = np.empty(len(df))
     for fit, validate in cv_folds(df, "group_kfold", settings):
-        model = fitted(params, df.iloc[fit], features, target, settings.seed)
+        model = fitted(params, df.iloc[fit], features, target, settings.seed, settings.n_jobs)
         residuals[validate] = np.abs(df[target].to_numpy(dtype=float)[validate]
                                      - model.predict(df.iloc[validate][list(features)]))
     n = len(residuals)

@@ -77,6 +77,7 @@ rule failure_definitions:
         "logs/tables/failure_definitions.log",
     benchmark:
         "benchmarks/tables/failure_definitions.tsv"
+    threads: 2
     params:
         learning=config["learning"],
     script:
@@ -111,6 +112,7 @@ rule transfer:
         "logs/tables/transfer.log",
     benchmark:
         "benchmarks/tables/transfer.tsv"
+    threads: 2
     params:
         learning=config["learning"],
     script:

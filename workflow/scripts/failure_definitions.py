@@ -8,7 +8,7 @@ import pandas as pd
 
 from failcast import comparisons, learning, tables
 
-settings = learning.LearningSettings(**snakemake.params.learning)
+settings = learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads)
 table = comparisons.failure_definitions(
     pd.read_parquet(snakemake.input.training),
     pd.read_parquet(snakemake.input.verification),
