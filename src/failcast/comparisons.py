@@ -39,8 +39,7 @@ def across_designs(tables: dict) -> pd.DataFrame:
 
 
 def _mean_std_text(values) -> str:
-    mean, std = learning._mean_std(values)
-    return f"{mean:.3g} ± {std:.2g}"
+    return learning.formatted_mean_std(*learning.mean_std(values))
 
 
 def _per_run_r2(rows: pd.DataFrame, predicted, target: str) -> pd.Series:
@@ -56,7 +55,7 @@ def relabelled(df: pd.DataFrame, definition: str) -> pd.DataFrame:
     """``df`` with ``time_to_failure`` under ``definition``; runs that never reach the
     event dropped."""
     column = f"failure_time_{definition}"
-    learning._check_columns(df, [column, "time"], "failure-time")
+    learning.check_columns(df, [column, "time"], "failure-time")
     kept = df[np.isfinite(df[column].to_numpy(dtype=float))]
     return learning.add_targets(kept.assign(failure_time=kept[column],
                                             time_to_failure=kept[column] - kept["time"]))

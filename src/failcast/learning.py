@@ -138,26 +138,27 @@ class TrainedModel:
     @property
     def test_metrics(self) -> dict:
         """metric -> (mean, standard deviation with ddof 1) over the repeated splits."""
-        return {name: _mean_std(self.test_scores[name]) for name in METRICS}
+        return {name: mean_std(self.test_scores[name]) for name in METRICS}
 
     def cv_metrics(self, kind: str) -> dict:
         """metric -> (mean, standard deviation with ddof 1) over the folds of ``kind``."""
-        return {name: _mean_std(scores) for name, scores in self.cv_scores[kind].items()}
+        return {name: mean_std(scores) for name, scores in self.cv_scores[kind].items()}
 
     def predict(self, df: pd.DataFrame) -> np.ndarray:
-        _check_columns(df, self.features, "feature")
+        check_columns(df, self.features, "feature")
         _check_finite(df, self.features)
         return self.estimator.predict(df[list(self.features)])
 
 
-def _mean_std(values) -> tuple[float, float]:
+def mean_std(values) -> tuple[float, float]:
+    """Mean and standard deviation (ddof 1; NaN for a single value)."""
     values = np.asarray(values, dtype=float)
     return float(np.mean(values)), float(np.std(values, ddof=1)) if len(values) > 1 else float("nan")
 
 
 # ---------------------------------------------------------------- checks
 
-def _check_columns(df: pd.DataFrame, columns: Iterable[str], kind: str) -> None:
+def check_columns(df: pd.DataFrame, columns: Iterable[str], kind: str) -> None:
     missing = [c for c in columns if c not in df.columns]
     if missing:
         raise ValueError(f"missing {kind} column(s): {', '.join(missing)}")
@@ -195,8 +196,8 @@ def feature_list(feature_set: str) -> list[str]:
 def learning_rows(df: pd.DataFrame, target: str, features, rows: str = "all") -> pd.DataFrame:
     """The rows a forest learns from: checked, with the target, ``rows`` kept."""
     _check_target(target)
-    _check_columns(df, ["run"], "run")
-    _check_columns(df, features, "feature")
+    check_columns(df, ["run"], "run")
+    check_columns(df, features, "feature")
     df = _with_targets(df, [target])
     if target not in df.columns:
         raise ValueError(f"missing target column: {target} (add it with add_targets)")
@@ -210,7 +211,7 @@ def learning_rows(df: pd.DataFrame, target: str, features, rows: str = "all") ->
 
 def until_failure(df: pd.DataFrame) -> np.ndarray:
     """Which rows are at or before their run's failure (time to failure >= 0)."""
-    _check_columns(df, ["time_to_failure"], "time-to-failure")
+    check_columns(df, ["time_to_failure"], "time-to-failure")
     return df["time_to_failure"].to_numpy(dtype=float) >= 0.0
 
 
@@ -221,7 +222,7 @@ def add_targets(df: pd.DataFrame, targets: Iterable[str] = ALL_TARGETS) -> pd.Da
     (ms), and the dimensionless ones whose scale columns (``rock_ucs``, ``failure_time``)
     the table holds."""
     chosen = {name: ALL_TARGETS[name] for name in targets}
-    _check_columns(df, sorted({t.source for t in chosen.values() if not t.per}), "source")
+    check_columns(df, sorted({t.source for t in chosen.values() if not t.per}), "source")
     columns = {}
     for name, target in chosen.items():
         if not target.per:
@@ -241,7 +242,7 @@ def holdout_split(df: pd.DataFrame, protocol: str, settings: LearningSettings,
                   seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Positions (into ``df``) of the training part and of the hold-out of one split."""
     _check_protocol(protocol)
-    _check_columns(df, ["run"], "run")
+    check_columns(df, ["run"], "run")
     seed = settings.seed if seed is None else seed
     positions = np.arange(len(df))
     if protocol == "random":
@@ -273,7 +274,7 @@ def cv_folds(df: pd.DataFrame, kind: str, settings: LearningSettings) -> list:
         splitter = KFold(n_splits=settings.folds, shuffle=shuffled,
                          random_state=settings.seed if shuffled else None)
         return list(splitter.split(positions))
-    _check_columns(df, ["run"], "run")
+    check_columns(df, ["run"], "run")
     runs = df["run"].astype(str).to_numpy()
     n_runs = len(np.unique(runs))
     if n_runs < settings.folds:
@@ -414,7 +415,8 @@ def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
 
 # ---------------------------------------------------------------- tables of scores
 
-def _formatted(mean: float, std: float) -> str:
+def formatted_mean_std(mean: float, std: float) -> str:
+    """``mean ± std`` as the tables print it."""
     return f"{mean:.3g} ± {std:.2g}"
 
 
@@ -427,7 +429,7 @@ def metrics_table(models) -> pd.DataFrame:
                "repeats": len(model.test_scores)}
         for name, (mean, std) in model.test_metrics.items():
             row[f"test_{name}_mean"], row[f"test_{name}_std"] = mean, std
-            row[f"test {name.upper()}"] = _formatted(mean, std)
+            row[f"test {name.upper()}"] = formatted_mean_std(mean, std)
         row["train_rows"] = model.train_rows
         row["train_runs"] = len(model.train_runs)
         row["test_rows"] = int(model.test_scores.test_rows.mean())
@@ -449,7 +451,7 @@ def cross_validation_table(models) -> pd.DataFrame:
                    "folds": len(model.cv_scores[kind]["r2"])}
             for name, (mean, std) in model.cv_metrics(kind).items():
                 row[f"cv_{name}_mean"], row[f"cv_{name}_std"] = mean, std
-                row[f"CV {name.upper()}"] = _formatted(mean, std)
+                row[f"CV {name.upper()}"] = formatted_mean_std(mean, std)
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -488,7 +490,7 @@ def predictions(models, df: pd.DataFrame) -> pd.DataFrame:
     models = model_list(models)
     if not models:
         raise ValueError("no trained model given")
-    _check_columns(df, ["run", "time_to_failure"], "run")
+    check_columns(df, ["run", "time_to_failure"], "run")
     df = _with_targets(df, _ordered_targets({m.target for m in models}))
     parts = []
     for model in models:
@@ -567,7 +569,7 @@ def shap_values(model, X: pd.DataFrame, settings: LearningSettings | None = None
     else:
         estimator, features = model, list(getattr(model, "feature_names_in_", FEATURES))
         settings = settings or LearningSettings()
-    _check_columns(X, features, "feature")
+    check_columns(X, features, "feature")
     _check_finite(X, features)
     X_used = X[features]
     if len(X_used) > settings.shap_samples:
