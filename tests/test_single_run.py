@@ -14,7 +14,7 @@ import yaml
 from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
-from failcast.macro import MacroError, failure_index, macro_properties
+from failcast.macro import DEFAULT_FAILURE, MacroError, failure_index, failure_time, macro_properties
 from failcast.parameters import MicroParameters
 from failcast.quantities import CHECKPOINT_COLUMNS, FEATURES
 from failcast.simulation import run_compression
@@ -112,7 +112,10 @@ def test_the_legacy_failure_is_the_largest_breaking_burst_at_or_after_the_peak()
     table = synthetic_checkpoints(burst_at=12, peak_at=10)
     assert failure_index(table, "most_breaks") == 12
     macro = macro_properties(table)
-    assert macro.failure_step == 13000 and macro.peak_step == 11000
+    assert macro.peak_step == 11000
+    # the summary's failure follows the configured definition, not the legacy one
+    assert macro.failure_time == failure_time(table, DEFAULT_FAILURE)
+    assert macro.failure_step == table.step.iloc[failure_index(table)]
     assert macro.youngs_modulus == pytest.approx(1e10)
     assert macro.poisson_ratio == pytest.approx(0.2)
     # a burst before the peak is damage, not the main crack
