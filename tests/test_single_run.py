@@ -14,7 +14,13 @@ import yaml
 from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
-from failcast.macro import DEFAULT_FAILURE, MacroError, failure_index, failure_time, macro_properties
+from failcast.macro import (
+    DEFAULT_FAILURE,
+    MacroError,
+    failure_index,
+    failure_time,
+    macro_properties,
+)
 from failcast.parameters import MicroParameters
 from failcast.quantities import CHECKPOINT_COLUMNS, FEATURES
 from failcast.simulation import run_compression
