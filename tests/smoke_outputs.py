@@ -11,7 +11,8 @@ ROCKS = ["rock1", "rock2", "rock3", "rock4"]
 def expected_outputs(workdir: Path, designs: list[str]) -> list[Path]:
     """The tables and figures of each design's study (and, with both designs, their
     comparison)."""
-    names = ["metrics", "verification", "paper_vs_failcast"]
+    names = ["metrics", "cross_validation", "verification", "verification_summary", "intervals",
+             "failure_definitions", "feature_sets", "shap", "transfer", "paper_vs_failcast"]
     files = ["results/tables/designs.md", "results/tables/designs.csv"] if len(designs) > 1 else []
     for design in designs:
         results = f"results/{design}"
@@ -19,9 +20,11 @@ def expected_outputs(workdir: Path, designs: list[str]) -> list[Path]:
         files += [f"{results}/tables/table_{r}.{e}" for r in ROCKS for e in ("md", "csv")]
         files += [f"{results}/figures/{kind}_{r}.png" for kind in ("stress_strain", "sample")
                   for r in ROCKS]
-        files += [f"{results}/figures/{f}.png" for f in ("predicted_vs_actual", "shap",
+        files += [f"{results}/figures/{f}.png" for f in ("predicted_vs_actual", "shap_paper",
+                                                         "shap_memory",
                                                          "verification_axial_stress",
-                                                         "verification_time_to_failure_ms")]
+                                                         "verification_time_to_failure_ms",
+                                                         "moving_window")]
     return [workdir / f for f in files]
 
 

@@ -144,7 +144,10 @@ def test_normalised_params_do_not_depend_on_key_order():
 def run_folder(tmp_path):
     folder = tmp_path / "results" / "runs" / "rock1_train01"
     folder.mkdir(parents=True)
-    pd.DataFrame({"step": [1000, 2000], "stress": [1.0, 2.0]}).to_parquet(
+    # a run that peaks and fails: every failure definition finds its event
+    stress = [1.0, 2.0, 3.0, 1.0, 0.5]
+    pd.DataFrame({"step": [1000, 2000, 3000, 4000, 5000], "time": [1e-5, 2e-5, 3e-5, 4e-5, 5e-5],
+                  "stress": stress, "broken_bonds": [0, 1, 5, 40, 60]}).to_parquet(
         folder / "checkpoints.parquet", index=False)
     (folder / "macro.json").write_text(
         '{"run": "rock1_train01", "rock": "rock1", "split": "training", "kind": "training",'
@@ -154,7 +157,7 @@ def run_folder(tmp_path):
 
 def test_a_truncated_table_is_named_with_the_command_that_redoes_it(run_folder):
     table = run_folder / "checkpoints.parquet"
-    assert len(assemble([table])) == 2
+    assert len(assemble([table])) == 5
     table.write_bytes(table.read_bytes()[: table.stat().st_size // 2])
     with pytest.raises(OutputError) as error:
         assemble([table])

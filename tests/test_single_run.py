@@ -14,7 +14,14 @@ import yaml
 from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
-from failcast.macro import MacroError, StoppedBeforeFailure, failure_index, macro_properties
+from failcast.macro import (
+    DEFAULT_FAILURE,
+    MacroError,
+    StoppedBeforeFailure,
+    failure_index,
+    failure_time,
+    macro_properties,
+)
 from failcast.parameters import MicroParameters
 from failcast.quantities import CHECKPOINT_COLUMNS, FEATURES
 from failcast.simulation import run_compression
@@ -135,15 +142,18 @@ def synthetic_checkpoints(burst_at, peak_at, n=20):
                          "lateral_strain": 0.2 * strain, "broken_bonds": broken})
 
 
-def test_failure_is_the_largest_breaking_burst_at_or_after_the_peak():
+def test_the_legacy_failure_is_the_largest_breaking_burst_at_or_after_the_peak():
     table = synthetic_checkpoints(burst_at=12, peak_at=10)
-    assert failure_index(table) == 12
+    assert failure_index(table, "most_breaks") == 12
     macro = macro_properties(table)
-    assert macro.failure_step == 13000 and macro.peak_step == 11000
+    assert macro.peak_step == 11000
+    # the summary's failure follows the configured definition, not the legacy one
+    assert macro.failure_time == failure_time(table, DEFAULT_FAILURE)
+    assert macro.failure_step == table.step.iloc[failure_index(table)]
     assert macro.youngs_modulus == pytest.approx(1e10)
     assert macro.poisson_ratio == pytest.approx(0.2)
     # a burst before the peak is damage, not the main crack
-    assert failure_index(synthetic_checkpoints(burst_at=4, peak_at=10)) >= 10
+    assert failure_index(synthetic_checkpoints(burst_at=4, peak_at=10), "most_breaks") >= 10
 
 
 def test_a_run_that_never_fails_is_reported():
@@ -188,6 +198,8 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
     # a rock without laboratory ranges: nothing to calibrate to, nor the benchmark's rock1
     config["calibration"]["enabled"] = False
     config["benchmark"]["rock"] = "tiny"
+    # nor the paper's ranges of E_b and c_b to draw the paper design's runs within
+    config["study"]["designs"]["paper"]["spread"] = {"E_b": 0.002, "c_b": 0.007}
     config["sample"]["packer"] = SMALL_CYLINDER.packer  # the test rock's sample, as packed
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))

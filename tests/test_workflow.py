@@ -26,7 +26,8 @@ import pytest
 import yaml
 from snakemake.utils import update_config
 
-from failcast.quantities import FEATURES
+from failcast.dataset import ROCK_DESCRIPTORS
+from failcast.quantities import FEATURE_SETS
 from smoke_outputs import DESIGNS, assert_every_output_written
 
 REPO = Path(__file__).resolve().parents[1]
@@ -60,9 +61,10 @@ def test_datasets_have_the_schema(smoke, design):
     verification = pd.read_parquet(smoke / f"results/{design}/dataset/verification.parquet")
     for table in (training, verification):
         for column in ["run", "rock", "split", "design", "step", "time", "strain", "stress",
-                       "time_to_failure", *FEATURES]:
+                       "time_to_failure", "failure_time", *FEATURE_SETS["memory"],
+                       *ROCK_DESCRIPTORS]:
             assert column in table.columns
-        assert table[FEATURES].notna().all().all()
+        assert table[FEATURE_SETS["memory"]].notna().all().all()
         assert set(table.design) == {design}
     assert training.run.nunique() == 4 * runs_per_rock
     assert set(training.split) == {"training"} and set(verification.split) == {"verification"}
@@ -83,21 +85,35 @@ def test_the_paper_design_shares_one_sample_per_rock_and_generalise_packs_per_ru
 
 @pytest.mark.parametrize("design", DESIGNS)
 def test_metrics_are_finite_and_verification_covers_all_eight_tests(smoke, design):
-    metrics = pd.read_csv(smoke / f"results/{design}/tables/metrics.csv")
-    assert set(zip(metrics.target, metrics.protocol)) == {
-        (t, p) for t in ("axial_stress", "time_to_failure_ms") for p in ("random", "grouped")}
-    numeric = metrics.filter(regex="^(cv|holdout)_")
-    assert numeric.notna().all().all()
-    # the grouped protocol never shares a run between training and hold-out
+    tables = smoke / f"results/{design}/tables"
+    metrics = pd.read_csv(tables / "metrics.csv")
+    assert set(zip(metrics.features, metrics.target, metrics.protocol)) == {
+        (f, t, p) for f in ("paper", "memory") for t in ("axial_stress", "time_to_failure_ms")
+        for p in ("random", "grouped")}
+    assert metrics.filter(regex="^test_").notna().all().all()
+    smoke_config = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    assert (metrics.repeats == smoke_config["learning"]["repeats"]).all()
+    # the grouped protocol never shares a run between training and test set
     assert (metrics[metrics.protocol == "grouped"].shared_runs == 0).all()
-    verification = pd.read_csv(smoke / f"results/{design}/tables/verification.csv")
+    cv = pd.read_csv(tables / "cross_validation.csv")
+    assert set(cv["cross validation"]) == {"kfold_shuffled", "kfold_unshuffled", "group_kfold"}
+    verification = pd.read_csv(tables / "verification.csv")
     assert set(verification.run) == {f"rock{r}_test{k}" for r in range(1, 5) for k in (1, 2)}
+    assert verification[["r2", "mae", "mse", "coverage"]].notna().all().all()
+    assert len(verification) == 8 * 2 * 2 * 2 * 2  # runs, targets, protocols, sets, spans
     # the paper's names of the eight tests reach the side-by-side table
-    paper = pd.read_csv(smoke / f"results/{design}/tables/paper_vs_failcast.csv")
-    named = paper[paper.section == "3.5 verification R²"]
+    paper = pd.read_csv(tables / "paper_vs_failcast.csv")
+    named = paper[paper.section == "3.5 verification R² (until failure)"]
     assert len(named) == 16 and (named["failcast (random split)"].astype(str) != "").all()
-    assert verification[["r2", "mae", "mse"]].notna().all().all()
-    assert len(verification) == 8 * 2 * 2
+    intervals = pd.read_csv(tables / "intervals.csv")
+    assert intervals.coverage.between(0, 1).all() and (intervals.half_width > 0).all()
+    definitions = pd.read_csv(tables / "failure_definitions.csv")
+    assert {"peak", "stress_below_80", "most_breaks"} <= set(definitions.definition)
+    shap = pd.read_csv(tables / "shap.csv")
+    assert set(shap[shap.feature == "vz_std"].axis) == {"axial"}
+    transfer = pd.read_csv(tables / "transfer.csv")
+    assert {"pooled", "pooled + rock descriptors", "per rock"} == set(transfer.variant)
+    assert {"absolute", "dimensionless"} == set(transfer.targets)
 
 
 def test_the_design_comparison_has_both_designs_side_by_side(smoke):

@@ -9,6 +9,12 @@ one change at a time up to the study's, and with ``--baseline BINARY``
 (repeatable) first on other engine builds at the cautious settings, so
 every speed-up is a ratio measured in one invocation.
 
+``failcast-bench window`` runs the dense cylinder at the study's settings
+twice in one invocation, its window statistics (the ``memory`` features)
+sampled ``loading.window_samples`` times per checkpoint interval and once, and
+reports the cost per particle-step of each and their difference: what the
+in-deck window statistics cost.
+
 ``failcast-bench stability`` sweeps the time step of a small test rock up to
 and past the engine's guard (lifted where needed with ``dt_safety``), then
 runs it without damping, at twenty times the loading rate and with extreme
@@ -103,8 +109,14 @@ SETTINGS_STEPS = [
 
 
 def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
-    """One compression of the dense cylinder: its cost and its result."""
+    """One compression of the dense cylinder: its cost and its result.
+
+    Besides LIGGGHTS' loop (wall) times, the engine's CPU time (user and system,
+    from the operating system's account of finished child processes): on a
+    shared machine wall times follow the load, CPU times far less."""
+    cpu_before = _children_cpu_seconds()
     result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary)
+    cpu_seconds = _children_cpu_seconds() - cpu_before
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]
     before = [s for s in segments if s["end_step"] <= peak]
@@ -117,9 +129,18 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
         "wall_time_s": round(result.summary["wall_time"], 2),
         "us_per_particle_step_before_peak": round(cost_per_particle_step(before), 4),
         "us_per_particle_step_after_peak": round(cost_per_particle_step(after), 4),
+        "cpu_us_per_particle_step": round(1e6 * cpu_seconds / sum(s["steps"] * s["atoms"]
+                                                                for s in segments), 4),
         "youngs_modulus_GPa": round(result.summary["youngs_modulus"] / 1e9, 3),
         "ucs_MPa": round(result.summary["ucs"] / 1e6, 2),
     }
+
+
+def _children_cpu_seconds() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
@@ -138,6 +159,22 @@ def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
     build_record = engine.binary_path().parent / "build.json"
     return {"runs": runs,
             "engine_build": json.loads(build_record.read_text()) if build_record.exists() else None}
+
+
+def window_benchmark(folder: Path) -> dict:
+    """Cost per particle-step with the window statistics sampled as the study
+    does (``loading.window_samples`` times per checkpoint interval), and once
+    (their cost is the difference)."""
+    runs = {f"{samples} sample(s) per window": timed_run(
+                folder / f"samples{samples}", Loading(window_samples=samples), None)
+            for samples in (1, Loading().window_samples)}
+    once, full = runs.values()
+    extra = {f"extra_{key}": round(full[key] - once[key], 4)
+             for key in ("us_per_particle_step_before_peak", "us_per_particle_step_after_peak",
+                         "cpu_us_per_particle_step")}
+    return {"runs": runs, **extra,
+            "extra_cpu_share": round(extra["extra_cpu_us_per_particle_step"]
+                                     / once["cpu_us_per_particle_step"], 4)}
 
 
 def stability_benchmark(folder: Path) -> dict:
@@ -168,7 +205,7 @@ def stability_benchmark(folder: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
-    parser.add_argument("benchmark", choices=["engine", "stability", "packing"])
+    parser.add_argument("benchmark", choices=["engine", "window", "stability", "packing"])
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
@@ -185,6 +222,8 @@ def main(argv: list[str] | None = None) -> int:
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":
         report = engine_benchmark(args.folder, args.baseline)
+    elif args.benchmark == "window":
+        report = window_benchmark(args.folder)
     elif args.benchmark == "stability":
         report = stability_benchmark(args.folder)
     else:

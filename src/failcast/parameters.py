@@ -107,6 +107,7 @@ class Loading:
     dt_fraction: float = _loading_default("dt_fraction")
     dt_safety: float = _loading_default("dt_safety")
     checkpoint_every: int = _loading_default("checkpoint_every")
+    window_samples: int = _loading_default("window_samples")
     stop_fraction: float = _loading_default("stop_fraction")
     min_stop_strain: float = _loading_default("min_stop_strain")
     max_steps: int = _loading_default("max_steps")

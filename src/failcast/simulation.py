@@ -5,7 +5,8 @@ cylinder (or takes a packed one), renders ``liggghts_templates/compression.in``,
 runs the engine and leaves in the run folder
 
 - ``checkpoints.parquet``: one row per checkpoint (step, time, platen
-  displacement, axial strain and stress, lateral strain, the seven features,
+  displacement, axial strain and stress, lateral strain, the seven features
+  and the window statistics,
   broken bonds, time to failure);
 - ``macro.json``: E, UCS, Poisson's ratio, critical strain, failure time, and
   what the run was (particles, bonds, time step, wall time, parameters, why
@@ -102,6 +103,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "top_stl": "top.stl", "bottom_stl": "bottom.stl",
         "height": sample.height, "cross_section": sample.cross_section,
         "checkpoint_every": loading.checkpoint_every, "dt_fraction": loading.dt_fraction,
+        **window_sampling(loading.checkpoint_every, loading.window_samples),
         "platen_speed": loading.platen_speed, "ramp_steps": loading.ramp_steps,
         "checkpoint_file": "checkpoints.txt",
         "final_state": _final_state_commands(loading.particle_dumps),
@@ -111,6 +113,13 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
     deck = folder / "in.compression"
     write_text(deck, render("compression.in", parameters))
     return deck
+
+
+def window_sampling(checkpoint_every: int, samples: int) -> dict:
+    """Every how many steps, and how often, the window statistics sample a checkpoint
+    interval: ``samples`` times when that divides the interval, else every step."""
+    every = checkpoint_every // samples if checkpoint_every % samples == 0 else 1
+    return {"window_every": every, "window_samples": checkpoint_every // every}
 
 
 def _final_state_commands(wanted: bool) -> str:

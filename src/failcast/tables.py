@@ -107,25 +107,31 @@ def _mean_std(mean: float, std: float, scale: float = 1.0) -> str:
 
 def paper_vs_failcast(metrics: pd.DataFrame, verification: pd.DataFrame, summaries: list[dict],
                       config: dict) -> pd.DataFrame:
-    """Section 3.3 metrics, verification R² per test, and each rock's macro-properties."""
+    """Like beside like: the paper's Section 3.3 test-set metrics beside our test-set
+    metrics (mean ± std over repeated splits, the paper's seven features), its
+    Section 3.5 verification R² beside ours per run (until failure, as the paper
+    predicts), and each rock's macro-properties."""
     from failcast import paper
 
     rows = []
+    metrics = metrics[metrics.features == "paper"]
     for target, reported in paper.TEST_METRICS.items():
         for metric, (mean, std) in reported.items():
-            row = {"section": "3.3 test metrics", "item": f"{target} {metric.upper()}",
+            row = {"section": "3.3 test-set metrics", "item": f"{target} {metric.upper()}",
                    "paper": _mean_std(mean, std)}
             for protocol in ("random", "grouped"):
                 found = metrics[(metrics.target == target) & (metrics.protocol == protocol)]
                 row[f"failcast ({protocol} split)"] = (
-                    _mean_std(found[f"cv_{metric}_mean"].iloc[0], found[f"cv_{metric}_std"].iloc[0])
+                    _mean_std(found[f"test_{metric}_mean"].iloc[0], found[f"test_{metric}_std"].iloc[0])
                     if len(found) else "")
             rows.append(row)
+    verification = verification[(verification.features == "paper")
+                                & (verification.span == "until failure")]
     # the paper's test names (test11 ... test42) through each rock's paper.number
     paper_names = verification.run.map(lambda run: paper_test_name(config["rocks"], run))
     for target, reported in paper.VERIFICATION_R2.items():
         for test, value in reported.items():
-            row = {"section": "3.5 verification R²", "item": f"{target} {test}",
+            row = {"section": "3.5 verification R² (until failure)", "item": f"{target} {test}",
                    "paper": f"{value:.3g}"}
             for protocol in ("random", "grouped"):
                 found = verification[(verification.target == target)
@@ -155,17 +161,23 @@ def design_comparison(metrics: dict[str, pd.DataFrame], verification: dict[str, 
     Each argument maps a design name to that design's metrics table, verification
     table and run summaries."""
     designs = list(metrics)
+    # like the paper: its seven features; verification until failure
+    metrics = {d: table[table.features == "paper"] for d, table in metrics.items()}
+    verification = {d: table[(table.features == "paper") & (table.span == "until failure")]
+                    for d, table in verification.items()}
     rows = []
     for target in metrics[designs[0]].target.unique():
         for protocol in ("random", "grouped"):
-            row = {"section": "learning (cross-validated R²)", "item": f"{target}, {protocol} split"}
+            row = {"section": "test-set R² (repeated 80/20 splits)",
+                   "item": f"{target}, {protocol} split"}
             for design in designs:
                 found = metrics[design][(metrics[design].target == target)
                                         & (metrics[design].protocol == protocol)]
-                row[design] = (_mean_std(found.cv_r2_mean.iloc[0], found.cv_r2_std.iloc[0])
+                row[design] = (_mean_std(found.test_r2_mean.iloc[0], found.test_r2_std.iloc[0])
                                if len(found) else "")
             rows.append(row)
-            row = {"section": "verification R² per run", "item": f"{target}, {protocol} split"}
+            row = {"section": "verification R² per run (until failure)",
+                   "item": f"{target}, {protocol} split"}
             for design in designs:
                 scores = verification[design][(verification[design].target == target)
                                               & (verification[design].protocol == protocol)].r2

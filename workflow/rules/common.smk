@@ -3,7 +3,7 @@
 from failcast import config as configuration
 from failcast import engine, study, tradeoff
 from failcast.calibration import KNOBS
-from failcast.quantities import PROTOCOLS, TARGETS
+from failcast.quantities import FEATURE_SETS, PROTOCOLS, TARGETS
 
 # Snakemake's own YAML reading keeps the last of a key given twice: refuse it
 for configfile in workflow.configfiles:
@@ -25,6 +25,7 @@ wildcard_constraints:
     split="|".join(SPLITS),
     target="|".join(TARGETS),
     protocol="|".join(PROTOCOLS),
+    features="|".join(FEATURE_SETS),
     point="|".join(SWEEP_POINTS),
     seed=r"\d+",
 
@@ -130,6 +131,16 @@ def learning_settings():
     return configuration.normalised(config["learning"])
 
 
+def rock_descriptor_settings():
+    """What the data set takes from each rock: its laboratory E and UCS ranges."""
+    return configuration.normalised(
+        {
+            rock_id: {"laboratory": {k: rock["laboratory"][k] for k in ("youngs_modulus", "ucs")}}
+            for rock_id, rock in config["rocks"].items()
+        }
+    )
+
+
 def split_tables(wildcards):
     return run_tables(wildcards.design, runs_of(wildcards.design, wildcards.split))
 
@@ -152,19 +163,33 @@ def dataset_of(split, design=None):
 
 def all_models(wildcards):
     return expand(
-        rules.train.output.model, design=wildcards.design, target=TARGETS, protocol=PROTOCOLS
+        rules.train.output.model,
+        design=wildcards.design,
+        features=FEATURE_SETS,
+        target=TARGETS,
+        protocol=PROTOCOLS,
     )
 
 
 def explained_model(wildcards):
     """SHAP explains the model of the paper's protocol."""
     return rules.train.output.model.format(
-        design=wildcards.design, target=wildcards.target, protocol="random"
+        design=wildcards.design,
+        features=wildcards.features,
+        target=wildcards.target,
+        protocol="random",
     )
 
 
 def all_explanations(wildcards):
-    return expand(rules.shap.output.values, design=wildcards.design, target=TARGETS)
+    return expand(
+        rules.shap.output.values, design=wildcards.design, features=FEATURE_SETS, target=TARGETS
+    )
+
+
+def moving_window_table(wildcards):
+    """The run the moving-window figure is drawn from: the first training run."""
+    return run_tables(wildcards.design, runs_of(wildcards.design, "training"))[0]
 
 
 # ---- figures and tables
@@ -216,9 +241,13 @@ def final_outputs(design):
     """Everything the study makes under one design (the paper's is the default target)."""
     learned = [
         rules.metrics.output,
-        [rules.verify.output.table, rules.verify.output.csv],
+        [o for name, o in rules.verify.output.items() if name != "predictions"],
+        rules.failure_definitions.output,
+        rules.feature_sets.output,
+        rules.transfer.output,
         rules.paper_vs_failcast.output,
         rules.learning_figures.output,
+        rules.moving_window_figure.output,
     ]
     return [o for rock in ROCKS for o in rock_outputs(rock, design)] + [
         path.format(design=design) for outputs in learned for path in outputs

@@ -1,4 +1,5 @@
-# The checkpoints of all runs of a split in one table.
+# The checkpoints of all runs of a split in one table, labelled with their
+# failure times and rock descriptors.
 
 
 rule dataset:
@@ -9,5 +10,8 @@ rule dataset:
         table="results/{design}/dataset/{split}.parquet",
     log:
         "logs/dataset/{design}/{split}.log",
+    params:
+        rocks=rock_descriptor_settings(),
+        failure=config["learning"]["failure"],
     script:
         "../scripts/dataset.py"

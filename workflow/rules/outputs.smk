@@ -47,6 +47,21 @@ rule rock_table:
         "../scripts/rock_table.py"
 
 
+rule moving_window_figure:
+    input:
+        table=moving_window_table,
+    output:
+        figure=report(
+            "results/{design}/figures/moving_window.png",
+            caption="../report/moving_window.rst",
+            category="Learning",
+        ),
+    log:
+        "logs/figures/{design}/moving_window.log",
+    script:
+        "../scripts/moving_window_figure.py"
+
+
 rule learning_figures:
     input:
         models=all_models,
@@ -59,7 +74,7 @@ rule learning_figures:
             category="Learning ({design} design)",
         ),
         shap=report(
-            "results/{design}/figures/shap.png",
+            expand("results/{{design}}/figures/shap_{features}.png", features=FEATURE_SETS),
             caption="../report/shap.rst",
             category="Learning ({design} design)",
         ),

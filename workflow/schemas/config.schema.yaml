@@ -175,6 +175,7 @@ properties:
       dt_fraction: {type: number, exclusiveMinimum: 0, default: 0.7, description: "time step / engine's critical time step"}
       dt_safety: {type: number, exclusiveMinimum: 0, default: 1.0, description: "the engine refuses dt above this fraction of critical"}
       checkpoint_every: {type: integer, minimum: 1, default: 1000, description: "steps between checkpoint rows"}
+      window_samples: {type: integer, minimum: 1, default: 100, description: "samples per checkpoint interval of the window statistics (the memory features, fix ave/time in the deck); every step when it does not divide checkpoint_every"}
       skin_fraction: {type: number, exclusiveMinimum: 0, default: 0.5, description: "neighbor skin as a fraction of r_min"}
       contact_delay: {type: integer, minimum: 1, default: 10, description: "steps from a bond's break to the neighbor rebuild that gives its pair contact"}
       stop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "stop once the stress falls below this fraction of its peak"}
@@ -205,6 +206,10 @@ properties:
           min_samples_leaf: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
       seed: {type: integer, minimum: 0, default: 0, description: "seed of splits and forests"}
       shap_samples: {type: integer, minimum: 1, default: 1000, description: "checkpoints explained by SHAP"}
+      repeats: {type: integer, minimum: 2, default: 10, description: "seeded 80/20 splits whose test-set scores give mean and standard deviation"}
+      failure: {type: string, enum: [stress_below_90, stress_below_80, peak, largest_drop, most_breaks], default: stress_below_90, description: "what the time of the main crack is (failcast.macro.FAILURE_DEFINITIONS)"}
+      rows: {type: string, enum: [until_failure, all], default: until_failure, description: "which checkpoints enter training and test-set scores"}
+      coverage: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "nominal coverage of the split-conformal prediction intervals"}
   benchmark:
     description: "the run-time-versus-error benchmark (`snakemake benchmark`), not part of the study"
     type: object

@@ -1,4 +1,4 @@
-"""Snakemake: SHAP values of one target's model on the training checkpoints."""
+"""Snakemake: SHAP values of one model on the training checkpoints it learnt from."""
 
 import sys
 
@@ -8,5 +8,11 @@ from failcast import learning
 from failcast.outputs import read_parquet
 
 model = learning.load_model(snakemake.input.model)
-values, rows = learning.shap_values(model, read_parquet(snakemake.input.dataset))
-learning.save_explanation(model, values, rows, snakemake.output.values)
+rows = learning.learning_rows(
+    read_parquet(snakemake.input.dataset),
+    model.target,
+    model.features,
+    model.settings.rows,
+)
+values, explained = learning.shap_values(model, rows)
+learning.save_explanation(model, values, explained, snakemake.output.values)
