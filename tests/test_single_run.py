@@ -188,6 +188,8 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
     # a rock without laboratory ranges: nothing to calibrate to, nor the benchmark's rock1
     config["calibration"]["enabled"] = False
     config["benchmark"]["rock"] = "tiny"
+    # nor the paper's ranges of E_b and c_b to draw the paper design's runs within
+    config["study"]["designs"]["paper"]["spread"] = {"E_b": 0.002, "c_b": 0.007}
     config["sample"]["packer"] = SMALL_CYLINDER.packer  # the test rock's sample, as packed
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))

@@ -188,7 +188,7 @@ def time_steps_pass_the_guard(config: dict) -> list[str]:
 
 def folds_fit_the_runs(config: dict) -> list[str]:
     learning = config["learning"]
-    runs = sum(run.split == "training" for run in study.plan(config).values())
+    runs = config["study"]["training_runs"] * len(config["rocks"])
     # the grouped protocol holds out whole runs (GroupShuffleSplit rounds the
     # held-out share up) and folds the rest by run
     kept = runs - math.ceil(learning["test_fraction"] * runs)
