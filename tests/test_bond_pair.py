@@ -35,6 +35,7 @@ class Bond:
     density: float = 2500.0
     friction: float = 0.5
     bond_radius: str = "half_length"
+    stiffness_ratio: float | None = None  # k_n/k_s; None: 2(1 + nu), the isotropic relation
 
     @property
     def L0(self):
@@ -59,7 +60,7 @@ class Bond:
 
     @property
     def G(self):
-        return self.E / (2 * (1 + self.nu))
+        return self.E / (self.stiffness_ratio or 2 * (1 + self.nu))
 
     @property
     def k_n(self):
@@ -226,6 +227,20 @@ def test_shear_stiffness_and_lever_arm_torques(tmp_path, liggghts, gap, option):
         assert total == pytest.approx(-gap * shear_force, rel=1e-3)  # arms short of L0 by g
     else:
         assert abs(total) < 1e-9 * abs(couple)
+
+
+def test_a_given_stiffness_ratio_sets_the_shear_and_twisting_springs(tmp_path, liggghts):
+    bond = Bond(stiffness_ratio=6.0)  # softer than the isotropic 2(1 + 0.25) = 2.5
+    assert bond.k_s == pytest.approx(bond.k_n / 6.0)
+    steps, slip, angle = 200, 2.0e-8, 1.0e-5
+    sheared = PairDeck(bond, bond_options="stiffness_ratio 6.0")
+    sheared.loading = [f"velocity two set 0 {slip / (steps * sheared.dt)!r} 0", f"run {steps}"]
+    frame = last(sheared.run(tmp_path / "shear")[0])
+    assert frame.loc[2, "fy"] == pytest.approx(-bond.k_s * slip, rel=1e-3)
+    twisted = PairDeck(bond, bond_options="stiffness_ratio 6.0")
+    twisted.loading = [f"set atom 2 omegax {angle / (steps * twisted.dt)!r}", f"run {steps}"]
+    frame = last(twisted.run(tmp_path / "twist")[0])
+    assert frame.loc[2, "tqx"] == pytest.approx(-bond.k_t * angle, rel=1e-3)
 
 
 @pytest.mark.parametrize("option,gap,objective", [

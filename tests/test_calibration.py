@@ -3,11 +3,18 @@ target that its knob cannot reach, and resumes an interrupted calibration."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
 
-from failcast.calibration import CalibrationError, Targets, calibrate, next_micro
+from failcast.calibration import (
+    STIFFNESS_RATIO_BOUNDS,
+    CalibrationError,
+    Targets,
+    calibrate,
+    next_micro,
+)
 from failcast.simulation import run_compression
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
@@ -74,16 +81,29 @@ def test_unreachable_poisson_ratio_is_reported(reference, tmp_path):
 def test_first_steps_are_proportional_and_nudge_the_poisson_knob():
     targets = Targets(youngs_modulus=20e9, ucs=100e6, poisson_ratio=0.25)
     history = {"youngs_modulus": [(SMALL_ROCK.E_b, 10e9)], "ucs": [(SMALL_ROCK.c_b, 50e6)],
-               "poisson_ratio": [(SMALL_ROCK.nu_b, 0.2)]}
+               "poisson_ratio": [(SMALL_ROCK.stiffness_ratio, 0.2)]}
     following = next_micro(SMALL_ROCK, history, targets)
     assert following.E_b == pytest.approx(2 * SMALL_ROCK.E_b)
     assert following.c_b == pytest.approx(2 * SMALL_ROCK.c_b)
-    assert following.nu_b == pytest.approx(SMALL_ROCK.nu_b + 0.1)
+    assert following.stiffness_ratio == pytest.approx(1.5 * SMALL_ROCK.stiffness_ratio)
+    assert following.nu_b == SMALL_ROCK.nu_b  # only the contact model's now
+    met = {**history, "poisson_ratio": [(SMALL_ROCK.stiffness_ratio, 0.255)]}
+    assert next_micro(SMALL_ROCK, met, targets).stiffness_ratio == SMALL_ROCK.stiffness_ratio
 
 
 def test_closest_mode_settles_at_the_bound_and_records_the_miss(reference, tmp_path):
     targets = Targets(youngs_modulus=reference["youngs_modulus"], ucs=reference["ucs"],
                       poisson_ratio=0.49, relative_tolerance=0.5, poisson="closest")
     report = calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=8)
-    assert report["micro"]["nu_b"] == pytest.approx(0.49)
+    assert report["micro"]["stiffness_ratio"] == pytest.approx(STIFFNESS_RATIO_BOUNDS[1])
     assert report["unreachable"]["poisson_ratio"] < 0.49
+
+
+def test_poissons_ratio_grows_with_the_stiffness_ratio(reference, tmp_path):
+    # softer shear springs (k_n/k_s up) let the sample bulge more
+    ratios = [SMALL_ROCK.stiffness_ratio, 4.0, 7.0]
+    poisson = [reference["poisson_ratio"]] + [
+        run_compression(tmp_path / f"ratio_{ratio}", SMALL_CYLINDER,
+                        dataclasses.replace(SMALL_ROCK, stiffness_ratio=ratio),
+                        SMALL_LOADING).summary["poisson_ratio"] for ratio in ratios[1:]]
+    assert poisson[0] < poisson[1] < poisson[2], dict(zip(ratios, poisson))

@@ -61,8 +61,9 @@ def smoke_through_cluster_profile(folder: Path) -> Path:
 
 def slurm_job_of_each_run(snakemake_log: str) -> dict[str, int]:
     """Slurm job id of each simulation, from the lines that report its submission."""
-    submitted = re.findall(r"submitted with SLURM jobid (\d+) \(log: \S*/rule_simulate/(\w+)/",
-                           snakemake_log)
+    # The executor names a job's log directory by its wildcards joined with "_": design, run.
+    submitted = re.findall(
+        r"submitted with SLURM jobid (\d+) \(log: \S*/rule_simulate/[a-z]+_(\w+)/", snakemake_log)
     return {run: int(job) for job, run in submitted}
 
 

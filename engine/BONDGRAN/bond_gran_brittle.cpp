@@ -225,6 +225,7 @@ inline void apply_loads(double **f, double **torque, int nlocal, int a, int b,
 BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
 {
   youngs = poisson = cohesion = tan_friction = radius_multiplier = damping = NULL;
+  stiffness_ratio = NULL;
   bond_radius = HALF_LENGTH;
   lever_arm = PROPORTIONAL;
   bending_factor = 0.5;
@@ -250,6 +251,7 @@ BondGranBrittle::~BondGranBrittle()
     memory->destroy(tan_friction);
     memory->destroy(radius_multiplier);
     memory->destroy(damping);
+    memory->destroy(stiffness_ratio);
   }
 }
 
@@ -264,6 +266,7 @@ void BondGranBrittle::allocate()
   memory->create(tan_friction,n+1,"bond:tan_friction");
   memory->create(radius_multiplier,n+1,"bond:radius_multiplier");
   memory->create(damping,n+1,"bond:damping");
+  memory->create(stiffness_ratio,n+1,"bond:stiffness_ratio");
   for (int i = 1; i <= n; i++) setflag[i] = 0;
 }
 
@@ -323,7 +326,7 @@ void BondGranBrittle::coeff(int narg, char **arg)
 {
   if (narg < 5 || (narg-5) % 2 != 0)
     error->all(FLERR,"Illegal bond_coeff gran/brittle command: expected "
-               "'T E_b nu_b c_b tan_phi_b [radius_multiplier L] [damping B]'");
+               "'T E_b nu_b c_b tan_phi_b [radius_multiplier L] [damping B] [stiffness_ratio S]'");
   if (!allocated) allocate();
 
   int ilo,ihi;
@@ -336,11 +339,17 @@ void BondGranBrittle::coeff(int narg, char **arg)
   const double c_b = positive_value(error,force,"c_b",arg[3],false);
   const double tan_phi_b = positive_value(error,force,"tan_phi_b",arg[4],false);
   double multiplier = 1.0, beta = 0.0;
+  // the shear modulus follows from nu_b as for an isotropic solid unless the
+  // ratio of normal to shear stiffness is given: it steers the rock's Poisson's
+  // ratio beyond what nu_b < 0.5 allows
+  double ratio = 2.0*(1.0 + nu_b);
   for (int iarg = 5; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg],"radius_multiplier") == 0)
       multiplier = positive_value(error,force,"radius_multiplier",arg[iarg+1],false);
     else if (strcmp(arg[iarg],"damping") == 0)
       beta = positive_value(error,force,"damping",arg[iarg+1],true);
+    else if (strcmp(arg[iarg],"stiffness_ratio") == 0)
+      ratio = positive_value(error,force,"stiffness_ratio",arg[iarg+1],false);
     else {
       char msg[256];
       snprintf(msg,sizeof(msg),"bond_coeff gran/brittle: unknown keyword '%s'",arg[iarg]);
@@ -355,6 +364,7 @@ void BondGranBrittle::coeff(int narg, char **arg)
     tan_friction[i] = tan_phi_b;
     radius_multiplier[i] = multiplier;
     damping[i] = beta;
+    stiffness_ratio[i] = ratio;
     setflag[i] = 1;
   }
   terms_build = -1;
@@ -403,7 +413,7 @@ BondGranBrittle::BondSprings BondGranBrittle::springs(int type, int i, int j,
   k.area = MY_PI*k.radius*k.radius;
   k.inertia = 0.25*MY_PI*k.radius*k.radius*k.radius*k.radius;
   k.polar = 2.0*k.inertia;
-  const double shear_modulus = youngs[type]/(2.0*(1.0 + poisson[type]));
+  const double shear_modulus = youngs[type]/stiffness_ratio[type];
   k.normal = youngs[type]*k.area/length0;
   k.shear = shear_modulus*k.area/length0;
   k.twist = shear_modulus*k.polar/length0;
@@ -767,6 +777,7 @@ void BondGranBrittle::write_restart(FILE *fp)
   fwrite(&tan_friction[1],sizeof(double),n,fp);
   fwrite(&radius_multiplier[1],sizeof(double),n,fp);
   fwrite(&damping[1],sizeof(double),n,fp);
+  fwrite(&stiffness_ratio[1],sizeof(double),n,fp);
   fwrite(&bending_factor,sizeof(double),1,fp);
   fwrite(&dt_safety,sizeof(double),1,fp);
   fwrite(&bond_radius,sizeof(int),1,fp);
@@ -778,23 +789,24 @@ void BondGranBrittle::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->nbondtypes;
-  double *arrays[6] = {youngs,poisson,cohesion,tan_friction,radius_multiplier,damping};
+  double *arrays[7] = {youngs,poisson,cohesion,tan_friction,radius_multiplier,damping,
+                       stiffness_ratio};
   double format = 0.0;
   if (comm->me == 0) {
     size_t got = fread(&format,sizeof(double),1,fp);
     if (got == 1 && format == -RESTART_FORMAT) {
-      for (int a = 0; a < 6; a++) got += fread(&arrays[a][1],sizeof(double),n,fp);
+      for (int a = 0; a < 7; a++) got += fread(&arrays[a][1],sizeof(double),n,fp);
       got += fread(&bending_factor,sizeof(double),1,fp);
       got += fread(&dt_safety,sizeof(double),1,fp);
       got += fread(&bond_radius,sizeof(int),1,fp);
       got += fread(&lever_arm,sizeof(int),1,fp);
       got += fread(&contact_delay,sizeof(int),1,fp);
-      if (got != (size_t) (6*n + 6)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
+      if (got != (size_t) (7*n + 6)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
     }
   }
   MPI_Bcast(&format,1,MPI_DOUBLE,0,world);
   require_restart_format(error,format,"bond style gran/brittle settings");
-  for (int a = 0; a < 6; a++) MPI_Bcast(&arrays[a][1],n,MPI_DOUBLE,0,world);
+  for (int a = 0; a < 7; a++) MPI_Bcast(&arrays[a][1],n,MPI_DOUBLE,0,world);
   MPI_Bcast(&bending_factor,1,MPI_DOUBLE,0,world);
   MPI_Bcast(&dt_safety,1,MPI_DOUBLE,0,world);
   MPI_Bcast(&bond_radius,1,MPI_INT,0,world);

@@ -6,6 +6,7 @@
                            [lever_arm proportional|radius|midpoint]
                            [bending_factor F] [dt_safety S] [contact_delay N]
    bond_coeff T E_b nu_b c_b tan_phi_b [radius_multiplier lambda] [damping B]
+              [stiffness_ratio S]
 
    Brittle beam (parallel bond) between two spheres, after Potyondy & Cundall
    (2004) and Wang (2009): normal, shear, twisting and bending springs of a
@@ -71,6 +72,7 @@ class BondGranBrittle : public Bond {
  private:
   // per bond type
   double *youngs, *poisson, *cohesion, *tan_friction, *radius_multiplier, *damping;
+  double *stiffness_ratio;  // k_n/k_s = E_b/G_b; by default 2(1+nu_b), ESyS's relation
 
   enum BondRadius { HALF_LENGTH, MEAN_RADIUS };
   enum LeverArm { PROPORTIONAL, OWN_RADIUS, MIDPOINT };

@@ -38,7 +38,7 @@ const double BROKEN = 2.0;
 /* Restart files mark their BONDGRAN sections with a negative number where
    files of the first layout (12 values per bond, written before the store)
    hold a positive one: the readers tell the two apart and refuse the old. */
-const int RESTART_FORMAT = 2;
+const int RESTART_FORMAT = 3;
 
 /* Stop, on every processor, when a restart section's format number (read
    on processor 0 and broadcast) is not this layout's. */

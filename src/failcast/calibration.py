@@ -5,23 +5,24 @@ as the engine's scaling test shows), UCS with c_b, while cohesion barely
 moves E.  Each iteration runs one compression and moves every knob on its
 own property:
 
-    E_b -> E,   c_b -> UCS,   nu_b -> Poisson's ratio.
+    E_b -> E,   c_b -> UCS,   stiffness_ratio -> Poisson's ratio.
 
 A knob takes the secant step through its last two runs (the paper's straight
 line through two runs) when that line rises as physics says it must; the
 first step, and any step whose line falls because another knob moved in the
-same iteration (raising nu_b lowers E by a few per cent), is proportional
-for E_b and c_b (the line through the origin) and a fixed nudge for nu_b.
+same iteration (softer shear springs lower E by a few per cent), is
+proportional for E_b and c_b (the line through the origin) and a fixed
+factor for the stiffness ratio.
 
-nu_b moves the macroscopic Poisson's ratio through the bond's shear to
-normal stiffness ratio k_s/k_n = 1/(2(1 + nu_b)): softer shear springs let
-the sample bulge more.  Measured on rock 1 (paper parameters): nu_b 0.25 ->
-0.45 raised Poisson's ratio 0.189 -> 0.210 while E and UCS fell 5 %; the
-bond-radius multiplier 1 -> 0.7 raised it only to 0.200 and halved E and
-UCS, so nu_b is the knob.  Its reach is bounded (nu_b < 0.5): with
-``poisson="required"`` a target beyond it fails the calibration; with
-``poisson="closest"`` the calibration settles for the bound, finishes on E
-and UCS and records the miss.
+The stiffness ratio k_n/k_s = E_b/G_b moves the macroscopic Poisson's
+ratio: softer shear springs let the sample bulge more.  Tied to nu_b as for
+an isotropic solid, 2(1 + nu_b), it cannot pass 3 (nu_b < 0.5), which left
+three of the paper's rocks below their laboratory Poisson's ratio (nu_b
+0.25 -> 0.45 raised rock 1's from 0.189 to 0.210 only), so the bond has
+the ratio as a parameter of its own, starting from that relation and bounded
+by ``STIFFNESS_RATIO_BOUNDS``.  With ``poisson="required"`` a target beyond
+the bound fails the calibration; with ``poisson="closest"`` the calibration
+settles for the bound, finishes on E and UCS and records the miss.
 
 Iteration stops when every property lies within its tolerance of the
 middle of the laboratory range, or fails with a CalibrationError after
@@ -49,9 +50,10 @@ from failcast.parameters import Loading, MicroParameters, Sample, run_parameters
 from failcast.simulation import run_compression
 
 # property in the run summary -> the micro-parameter that steers it
-KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "nu_b"}
-NU_B_BOUNDS = (0.0, 0.49)
-FIRST_NU_B_STEP = 0.1
+KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "stiffness_ratio"}
+# k_n/k_s: from shear springs as stiff as the normal ones to ten times softer
+STIFFNESS_RATIO_BOUNDS = (1.0, 10.0)
+FIRST_RATIO_FACTOR = 1.5
 
 
 class CalibrationError(RuntimeError):
@@ -67,7 +69,7 @@ class Targets:
     poisson_ratio: float
     relative_tolerance: float = 0.02  # for E and UCS
     poisson_tolerance: float = 0.01  # absolute
-    poisson: str = "required"  # or "closest": accept nu_b's bound when the target is beyond it
+    poisson: str = "required"  # or "closest": accept the ratio's bound when the target is beyond it
 
     def __post_init__(self):
         if self.poisson not in ("required", "closest"):
@@ -109,10 +111,14 @@ def next_micro(micro: MicroParameters, history: dict[str, list[tuple[float, floa
         points, target = history[prop], getattr(targets, prop)
         knob_value, value = points[-1]
         guess = _secant(points, target)
-        if knob == "nu_b":
-            if guess is None:
-                guess = knob_value + (FIRST_NU_B_STEP if value < target else -FIRST_NU_B_STEP)
-            changes[knob] = min(max(guess, NU_B_BOUNDS[0]), NU_B_BOUNDS[1])
+        if knob == "stiffness_ratio":
+            # held while Poisson's ratio is met: it moves E as well, and a secant through
+            # two nearly equal ratios would only amplify the noise in Poisson's ratio
+            if abs(value - target) <= targets.poisson_tolerance:
+                guess = knob_value
+            elif guess is None:
+                guess = knob_value * (FIRST_RATIO_FACTOR if value < target else 1 / FIRST_RATIO_FACTOR)
+            changes[knob] = min(max(guess, STIFFNESS_RATIO_BOUNDS[0]), STIFFNESS_RATIO_BOUNDS[1])
         else:  # proportional when no rising line; never more than a factor 3 at once
             guess = knob_value * target / value if guess is None else guess
             changes[knob] = min(max(guess, knob_value / 3), knob_value * 3)
@@ -144,11 +150,11 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
     Returns
     -------
     dict
-        ``micro``: the calibrated micro-parameters (E_b, c_b in Pa; nu_b,
+        ``micro``: the calibrated micro-parameters (E_b, c_b in Pa; nu_b, stiffness_ratio,
         tan_phi_b, radius_multiplier dimensionless); ``iterations``: every
         run's parameters and properties (Pa, -) and what it missed by (relative
         for E and UCS, absolute for Poisson's ratio); ``unreachable``: a
-        Poisson's ratio left at nu_b's bound; ``runs`` and ``wall_time`` (s).
+        Poisson's ratio left at the stiffness ratio's bound; ``runs`` and ``wall_time`` (s).
 
     Raises
     ------
@@ -160,7 +166,7 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
     micro = start
     history: dict[str, list[tuple[float, float]]] = {prop: [] for prop in KNOBS}
     iterations: list[dict] = []
-    unreachable: dict = {}  # Poisson's ratio left at nu_b's bound ("closest")
+    unreachable: dict = {}  # Poisson's ratio left at the stiffness ratio's bound ("closest")
     for run in range(1, max_runs + 1):
         iteration = folder / f"iteration_{run:02d}"
         summary = _finished_run(iteration, sample, micro, loading, binary)
@@ -180,7 +186,8 @@ def calibrate(folder: Path, sample: Sample, start: MicroParameters, loading: Loa
                  and getattr(following, k) == getattr(micro, k)]
         if stuck == ["poisson_ratio"] and targets.poisson == "closest":
             targets = dataclasses.replace(targets, poisson_tolerance=float("inf"))
-            unreachable = {"poisson_ratio": summary["poisson_ratio"], "nu_b": micro.nu_b}
+            unreachable = {"poisson_ratio": summary["poisson_ratio"],
+                           "stiffness_ratio": micro.stiffness_ratio}
             if not targets.misses(summary):  # E and UCS already met: done at the bound
                 return _finish(folder, micro, targets, iterations, unreachable)
         elif stuck:

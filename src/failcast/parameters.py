@@ -70,17 +70,24 @@ class Sample:
 
 @dataclass(frozen=True)
 class MicroParameters:
-    """The bond's four parameters (the paper's) plus the two optional ones."""
+    """The bond's four parameters (the paper's) plus the optional ones.
+
+    ``stiffness_ratio`` is k_n/k_s = E_b/G_b; left out (None) it follows from
+    nu_b as for an isotropic solid, 2(1 + nu_b), ESyS-Particle's relation.
+    """
 
     E_b: float
     nu_b: float
     c_b: float
     tan_phi_b: float
     radius_multiplier: float = default("micro", "radius_multiplier")
+    stiffness_ratio: float | None = None
     damping: float = default("loading", "bond_damping")
 
     def __post_init__(self):
-        for name in ("E_b", "c_b", "tan_phi_b", "radius_multiplier"):
+        if self.stiffness_ratio is None:
+            object.__setattr__(self, "stiffness_ratio", self.isotropic_stiffness_ratio)
+        for name in ("E_b", "c_b", "tan_phi_b", "radius_multiplier", "stiffness_ratio"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"micro-parameter {name} must be > 0, got {getattr(self, name)}")
         # the contact model (Hertz, whose Poisson's ratio is nu_b) needs 0 <= nu_b <= 0.5
@@ -88,6 +95,11 @@ class MicroParameters:
             raise ValueError(f"micro-parameter nu_b must lie in [0, 0.5), got {self.nu_b}")
         if self.damping < 0:
             raise ValueError(f"micro-parameter damping must be >= 0, got {self.damping}")
+
+    @property
+    def isotropic_stiffness_ratio(self) -> float:
+        """k_n/k_s of an isotropic bond of Poisson's ratio nu_b: 2(1 + nu_b)."""
+        return 2.0 * (1.0 + self.nu_b)
 
     def rock_parameters(self) -> dict:
         """The parameters that describe the rock (damping is a numerical setting)."""

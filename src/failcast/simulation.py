@@ -96,6 +96,8 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         # a keyword at the engine's default is left out: a deck that needs no
         # keyword also runs on a build without it (the engine benchmark's baselines)
         "bond_options": "" if loading.contact_delay == 1 else f"contact_delay {loading.contact_delay}",
+        "bond_coeff_options": ("" if micro.stiffness_ratio == micro.isotropic_stiffness_ratio
+                               else f"stiffness_ratio {micro.stiffness_ratio!r}"),
         "platen_kn": platen_kn, "platen_kt": platen_kn / (2 * (1 + micro.nu_b)),
         "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,
         "radius_multiplier": micro.radius_multiplier, "bond_damping": micro.damping,

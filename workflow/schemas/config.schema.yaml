@@ -42,7 +42,8 @@ definitions:
       nu_b: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "bond Poisson's ratio (also the contact model's)"}
       c_b: {type: number, exclusiveMinimum: 0, description: "bond cohesion (Pa)"}
       tan_phi_b: {type: number, exclusiveMinimum: 0, description: "tangent of the bond's internal friction angle"}
-      radius_multiplier: {type: number, exclusiveMinimum: 0, default: 1.0, description: "bond radius / mean particle radius"}
+      radius_multiplier: {type: number, exclusiveMinimum: 0, default: 1.0, description: "bond radius / half the bond's initial centre distance (ESyS-Particle's convention)"}
+      stiffness_ratio: {type: number, exclusiveMinimum: 0, description: "k_n/k_s = E_b/G_b of the bond; left out, 2(1 + nu_b) (ESyS-Particle's relation). The rock's Poisson's ratio grows with it: calibration's third knob"}
   properties_ranges:
     type: object
     additionalProperties: false
@@ -71,6 +72,7 @@ definitions:
           c_b: {type: number, exclusiveMinimum: 0}
           tan_phi_b: {type: number, exclusiveMinimum: 0}
           radius_multiplier: {type: number, exclusiveMinimum: 0}
+          stiffness_ratio: {type: number, exclusiveMinimum: 0}
       laboratory: {$ref: "#/definitions/properties_ranges", description: "laboratory macro-properties (paper Tables 1-4)"}
       paper:
         description: "what the paper reports for its numerical rock, for side-by-side tables"
