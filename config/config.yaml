@@ -137,10 +137,11 @@ learning:
   rows: until_failure     # the paper predicts until failure
   coverage: 0.9           # nominal coverage of the prediction intervals
 
-# `snakemake --cores 2 benchmark`: run time against error (not part of the study)
+# `snakemake --cores 2 tradeoff`: run time against error (not part of the study)
 benchmark:
   rock: rock1
   tolerance: 0.02
+  # E and UCS against this run; features against its knobs at the point's platen speed
   reference: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 1000}
   # values besides the study's own (the "study" point stands for those)
   knobs:

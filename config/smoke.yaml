@@ -30,7 +30,7 @@ learning:
   shap_samples: 200
   repeats: 3   # the study's 10 give the spread; 3 exercise it
 
-# `snakemake --profile profiles/smoke benchmark`: one value per knob on two
+# `snakemake --profile profiles/smoke tradeoff`: one value per knob on two
 # packings, to exercise the target; far too small to recommend anything
 benchmark:
   rock: rock1

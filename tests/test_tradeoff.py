@@ -9,6 +9,8 @@ import pytest
 from failcast.parameters import Loading
 from failcast.quantities import FEATURES
 from failcast.tradeoff import (
+    FEATURE_SLACK,
+    SAME_RATE_REFERENCE,
     feature_error,
     parse_point,
     point_name,
@@ -54,11 +56,15 @@ def test_keeps_the_study_value_unless_another_is_faster_on_every_packing():
     assert recommend(consistently_faster, tolerance=0.02)["contact_delay"]["value"] == 50
 
 
-def curves(shift=0.0):
+def curves(shift=0.0, platen_speed=None):
+    """Feature curves against strain; at a ``platen_speed`` (m/s) the velocity
+    features scale with it, as a platen pushing faster drives every grain faster."""
     strain = np.linspace(0, 0.005, 40)
     table = pd.DataFrame({"strain": strain})
     for k, feature in enumerate(FEATURES):
         table[feature] = np.sin(strain * 1000 + k) + shift
+        if platen_speed is not None and feature.startswith("v"):
+            table[feature] *= platen_speed
     return table
 
 
@@ -76,11 +82,17 @@ def test_sweep_points_change_one_knob():
         point_settings(SMALL_CYLINDER, Loading(), "gravity", 1.0)
 
 
-def sweep_run(wall_time, youngs, ucs, shift=0.0, platen_speed=0.1):
+def sweep_run(wall_time, youngs, ucs, shift=0.0, platen_speed=0.1, rate_scaled=False):
+    """A run's summary and curves; ``rate_scaled`` scales its velocity features
+    with the platen speed (else they are those of no particular speed)."""
     summary = {"wall_time": wall_time, "steps": 1000, "particles": 300, "youngs_modulus": youngs,
-               "ucs": ucs, "critical_strain": 0.004, "failure_time": 4e-4,
+               "ucs": ucs, "critical_strain": 0.004, "failure_time": 4e-4 * 0.1 / platen_speed,
                "loading": {"platen_speed": platen_speed}}
-    return summary, curves(shift)
+    return summary, curves(shift, platen_speed if rate_scaled else None)
+
+
+def same_rate(speed):
+    return point_name(SAME_RATE_REFERENCE, speed)
 
 
 def test_the_summary_averages_signed_errors_over_packings_and_keeps_the_worst():
@@ -108,8 +120,73 @@ def test_the_summary_averages_signed_errors_over_packings_and_keeps_the_worst():
 
 def test_point_names_round_trip_and_the_reference_changes_only_its_settings():
     assert parse_point(point_name("contact_delay", 50)) == ("contact_delay", 50.0)
-    assert sweep_points({"knobs": {"dt_fraction": [0.5, 1.0]}}) == [
+    assert sweep_points({"reference": {}, "knobs": {"dt_fraction": [0.5, 1.0]}}, 0.1) == [
         "reference", "study", "dt_fraction__0.5", "dt_fraction__1.0"]
     _, loading = point_run_settings("reference", SMALL_CYLINDER, Loading(), {"dt_fraction": 0.2})
     assert loading == Loading(dt_fraction=0.2)
     assert point_run_settings("study", SMALL_CYLINDER, Loading(), {})[1] == Loading()
+
+
+def test_every_platen_speed_of_the_sweep_gets_a_converged_reference_of_its_own():
+    benchmark = {"reference": {"dt_fraction": 0.2, "platen_speed": 0.05},
+                 "knobs": {"platen_speed": [0.05, 0.2], "dt_fraction": [1.0]}}
+    points = sweep_points(benchmark, 0.1)
+    # the study's speed and the swept 0.2; 0.05 is the reference's own
+    assert [p for p in points if p.startswith(SAME_RATE_REFERENCE)] == [same_rate(0.1),
+                                                                       same_rate(0.2)]
+    _, loading = point_run_settings(same_rate(0.2), SMALL_CYLINDER, Loading(platen_speed=0.1),
+                                    benchmark["reference"])
+    assert loading == Loading(dt_fraction=0.2, platen_speed=0.2)
+
+
+def rate_sweep():
+    """One packing: a half-speed reference, the study at 0.1 m/s that differs from
+    its converged same-rate reference only by a small shift, dt 1.0 that drifts
+    (faster on every packing, E and UCS exact), and a point at 0.2 m/s."""
+    def run(wall_time, speed, shift=0.0):
+        return {"seed1": sweep_run(wall_time, 10e9, 50e6, shift, speed, rate_scaled=True)}
+
+    return {"reference": run(100.0, 0.05), "study": run(40.0, 0.1, shift=0.002),
+            same_rate(0.1): run(60.0, 0.1), same_rate(0.2): run(35.0, 0.2),
+            "dt_fraction__1.0": run(20.0, 0.1, shift=0.02), "platen_speed__0.2": run(20.0, 0.2)}
+
+
+RATE_BENCHMARK = {"rock": "rock1", "tolerance": 0.02,
+                  "reference": {"dt_fraction": 0.2, "platen_speed": 0.05},
+                  "knobs": {"dt_fraction": [1.0], "platen_speed": [0.2]}}
+
+
+def test_runs_that_differ_by_the_platen_speed_alone_err_only_in_the_rate_column():
+    table = summarise(rate_sweep(), RATE_BENCHMARK, Loading(dt_fraction=0.7)).table
+    speed_point = table[(table.knob == "platen_speed") & (table.value == 0.2)].iloc[0]
+    # its curves are its same-rate reference's: no numerical error, all of it the rate's
+    assert speed_point.feature_error == pytest.approx(0.0, abs=1e-12)
+    assert speed_point.rate_feature_error > 0.5
+    assert feature_error(rate_sweep()["platen_speed__0.2"]["seed1"][1],
+                         rate_sweep()["reference"]["seed1"][1]) > 0.5
+    assert speed_point.failure_time_error == pytest.approx(0.0, abs=1e-12)  # compared as a strain
+    study = table[table.study_setting].iloc[0]
+    assert 0 < study.feature_error < 0.1 < study.rate_feature_error
+    # the same-rate references are rows of their own: the rate's effect and no more
+    references = table[table.knob == SAME_RATE_REFERENCE].set_index("value")
+    assert list(references.index) == [0.1, 0.2]
+    assert (references.feature_error == 0).all()
+    assert references.rate_feature_error[0.2] > references.rate_feature_error[0.1] > 0
+
+
+def test_the_rate_no_longer_hides_a_drift_of_the_features():
+    # against the half-speed reference the study's and dt 1.0's curves err alike
+    # (within FEATURE_SLACK), against the same-rate one dt 1.0 drifts far off
+    runs = rate_sweep()
+    half_speed = runs["reference"]["seed1"][1]
+    assert feature_error(runs["dt_fraction__1.0"]["seed1"][1], half_speed) < (
+        FEATURE_SLACK * feature_error(runs["study"]["seed1"][1], half_speed))
+    sweep = summarise(runs, RATE_BENCHMARK, Loading(dt_fraction=0.7))
+    assert sweep.recommendation["recommended"]["dt_fraction"]["value"] == 0.7
+
+
+def test_a_point_at_a_speed_no_reference_loads_at_is_refused_by_name():
+    runs = rate_sweep()
+    del runs[same_rate(0.2)]
+    with pytest.raises(ValueError, match=r"platen_speed__0\.2 \(seed1\) loads at 0\.2 m/s"):
+        summarise(runs, RATE_BENCHMARK, Loading(dt_fraction=0.7))

@@ -282,6 +282,14 @@ def test_the_tradeoff_target_writes_its_table_plot_and_recommendation(smoke):
     errors = table.filter(regex="_(error|worst)$")
     assert errors.notna().all().all() and (errors >= 0).all().all()
     assert (table[table.study_setting].gain_worst == 1.0).all()
+    # features against a reference at each point's platen speed, one row per such
+    # reference (its errors: the loading rate's alone)
+    study_speed = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["loading"][
+        "platen_speed"]
+    references = table[table.knob == "same_rate_reference"]
+    assert set(references.value) == {study_speed, *settings["knobs"]["platen_speed"]} - {
+        settings["reference"]["platen_speed"]}
+    assert (references.feature_error == 0).all() and (references.rate_feature_error > 0).all()
     pareto = smoke / "results/benchmark/pareto.png"
     assert pareto.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     recommended = json.loads((smoke / "results/benchmark/recommended.json").read_text())

@@ -3,30 +3,44 @@
 Every sweep point changes one knob of the study's loading (or the particle
 size) and is compared with a reference run whose knobs all sit at their most
 accurate values, made in the same invocation on the same sample.  Errors are
-relative differences of E, UCS, critical strain and failure time, and a
-feature error: the RMS difference of each feature's curve against strain
-(interpolated onto the reference's strains) over the reference curve's
-spread, averaged over the seven features.
+relative differences of E, UCS, critical strain and failure time against that
+reference, and a feature error: the RMS difference of each feature's curve
+against strain (interpolated onto the reference's strains) over the reference
+curve's spread, averaged over the seven features.
+
+The reference loads at half the study's platen speed: the slower loading is
+the nearer to quasi-static, so it is the reference of E, UCS and critical
+strain, and the failure time is compared at its platen speed (times the speed
+it is a strain).  The features are not comparable across speeds: the velocity
+features scale with the platen speed, so against a half-speed reference even
+the study's own settings err by most of a spread, which is the loading rate
+and says nothing of the numerics.  So a point's
+feature error is measured against a reference at its own platen speed: the
+same converged knobs, the point's speed (the study's, or the swept one for the
+platen-speed points).  The rate's own effect is reported beside it
+(``rate_feature_error``): the feature error of that same-rate reference
+against the half-speed one, on the same packing.  Each same-rate reference is
+also a row of its own (knob ``same_rate_reference``, value its platen speed):
+its errors against the half-speed reference are the loading rate's alone.
 
 Failure is chaotic: a change as small as the rounding of one formula moves a
 sample's peak by a percent or two.  So every point runs on several packings
-(seeds), each against its own reference, and a point's error is the mean of
+(seeds), each against its own references, and a point's error is the mean of
 the signed errors (the knob's systematic effect); the worst single packing is
 reported beside it.  The recommended setting of each numerical knob (time
 step, skin, contact delay) is its fastest value that passes two tests:
 
 - its systematic E and UCS errors lie within the tolerance;
-- its features (the models' inputs) stay as close to the reference as the
-  knob's closest value does, within ``FEATURE_SLACK``: the velocity features
-  are as chaotic as the peak, so the knob's best value marks their floor.
+- its features (the models' inputs) stay as close to the same-rate reference
+  as the knob's closest value does, within ``FEATURE_SLACK``: the velocity
+  features are as chaotic as the peak, so the knob's best value marks their
+  floor.
 
 The study's own value is kept unless a passing value is faster than it on
 every packing, by more than ``TIMING_NOISE``.  Wall times scatter: two runs of
 the same work, each sharing the 2-core machine with another run, differ by up
 to a fifth, so a few percent in the mean says nothing; a real speed-up shows
 on each packing, compared pairwise (``gain_worst``).
-The failure time is compared at the reference's platen speed (it scales with
-the loading rate).
 """
 
 from __future__ import annotations
@@ -51,6 +65,9 @@ PROPERTIES = ("youngs_modulus", "ucs", "critical_strain", "failure_time")
 # sweep points besides the knob values: the converged reference run and the
 # study's own settings (which stands for the study's value of every knob)
 REFERENCE, STUDY = "reference", "study"
+# the reference's knobs at another platen speed (``same_rate_reference__0.1``):
+# what the features of the points at that speed are compared with
+SAME_RATE_REFERENCE = "same_rate_reference"
 
 
 def point_name(knob: str, value) -> str:
@@ -64,10 +81,27 @@ def parse_point(name: str) -> tuple[str, float]:
     return knob, float(value)
 
 
-def sweep_points(benchmark: dict) -> list[str]:
-    """Every point of the config's ``benchmark`` section, the reference and the study first."""
-    return [REFERENCE, STUDY] + [point_name(knob, value)
-                                 for knob, values in benchmark["knobs"].items() for value in values]
+def sweep_points(benchmark: dict, study_platen_speed: float) -> list[str]:
+    """Every point of the config's ``benchmark`` section: the reference, the study,
+    a same-rate reference per other platen speed of the sweep, then the knob values.
+
+    Parameters
+    ----------
+    benchmark : dict
+        The config's ``benchmark`` section.
+    study_platen_speed : float
+        The study's platen speed (m/s), ``loading.platen_speed``.
+    """
+    return [REFERENCE, STUDY] + [point_name(SAME_RATE_REFERENCE, speed) for speed in
+                                 same_rate_speeds(benchmark, study_platen_speed)] + [
+        point_name(knob, value) for knob, values in benchmark["knobs"].items() for value in values]
+
+
+def same_rate_speeds(benchmark: dict, study_platen_speed: float) -> list[float]:
+    """The platen speeds (m/s) the sweep loads at besides the reference's own."""
+    reference_speed = benchmark["reference"].get("platen_speed", study_platen_speed)
+    speeds = {float(study_platen_speed), *map(float, benchmark["knobs"].get("platen_speed", []))}
+    return sorted(speeds - {float(reference_speed)})
 
 
 def point_run_settings(point: str, sample: Sample, loading: Loading,
@@ -78,7 +112,10 @@ def point_run_settings(point: str, sample: Sample, loading: Loading,
         return sample, dataclasses.replace(loading, **reference)
     if point == STUDY:
         return sample, loading
-    return point_settings(sample, loading, *parse_point(point))
+    knob, value = parse_point(point)
+    if knob == SAME_RATE_REFERENCE:
+        return sample, dataclasses.replace(loading, **{**reference, "platen_speed": value})
+    return point_settings(sample, loading, knob, value)
 
 
 def point_settings(sample: Sample, loading: Loading, knob: str, value: float) -> tuple[Sample, Loading]:
@@ -104,24 +141,38 @@ def feature_error(run: pd.DataFrame, reference: pd.DataFrame) -> float:
     return float(np.mean(errors))
 
 
-def compare(point: dict, reference: dict, table: pd.DataFrame, reference_table: pd.DataFrame,
-            study_wall_time: float) -> dict:
-    """One sweep point's cost and signed relative errors against the reference
-    run, and its speed-up over the study's settings on the same packing."""
-    row = {"wall_time": point["wall_time"], "steps": point["steps"], "particles": point["particles"],
-           "speedup": reference["wall_time"] / point["wall_time"],
-           "gain_over_study": study_wall_time / point["wall_time"]}
+def compare(point: tuple[dict, pd.DataFrame], reference: tuple[dict, pd.DataFrame],
+            same_rate_reference: tuple[dict, pd.DataFrame], study_wall_time: float) -> dict:
+    """One sweep point's cost and signed relative errors on one packing.
+
+    Each run is its (summary, checkpoints).  The properties are compared with
+    ``reference``, the features with ``same_rate_reference`` (the reference's
+    knobs at the point's platen speed; ``reference`` itself at its own), and
+    ``rate_feature_error`` is the feature error of the latter against the former.
+    ``gain_over_study`` is the speed-up over the study's settings.
+    """
+    (summary, table), (reference_summary, reference_table) = point, reference
+    row = {"wall_time": summary["wall_time"], "steps": summary["steps"],
+           "particles": summary["particles"],
+           "speedup": reference_summary["wall_time"] / summary["wall_time"],
+           "gain_over_study": study_wall_time / summary["wall_time"]}
     for name in PROPERTIES:
-        row[f"{name}_error"] = _rate_free(point, name) / _rate_free(reference, name) - 1
-    row["feature_error"] = feature_error(table, reference_table)
+        row[f"{name}_error"] = _rate_free(summary, name) / _rate_free(reference_summary, name) - 1
+    row["feature_error"] = feature_error(table, same_rate_reference[1])
+    row["rate_feature_error"] = feature_error(same_rate_reference[1], reference_table)
     return row
 
 
 def _rate_free(summary: dict, name: str) -> float:
     """The failure time times the platen speed (a closure), else the property."""
     if name == "failure_time":
-        return summary[name] * summary["loading"]["platen_speed"]
+        return summary[name] * platen_speed(summary)
     return summary[name]
+
+
+def platen_speed(summary: dict) -> float:
+    """The platen speed (m/s) a run loaded at, from its summary (macro.json)."""
+    return summary["loading"]["platen_speed"]
 
 
 def over_seeds(rows: list[dict]) -> dict:
@@ -130,7 +181,8 @@ def over_seeds(rows: list[dict]) -> dict:
     the mean signed error) and the worst packing's."""
     table = pd.DataFrame(rows)
     summary = {"seeds": len(table)}
-    for column in ("wall_time", "steps", "particles", "speedup", "feature_error"):
+    for column in ("wall_time", "steps", "particles", "speedup", "feature_error",
+                   "rate_feature_error"):
         summary[column] = float(table[column].mean())
     summary["gain_worst"] = float(table["gain_over_study"].min())
     for name in PROPERTIES:
@@ -151,34 +203,64 @@ def summarise(runs: dict[str, dict[str, tuple[dict, pd.DataFrame]]], benchmark: 
               study_loading: Loading) -> SweepSummary:
     """The sweep's table and recommendation.
 
-    ``runs`` maps point name -> packing (e.g. ``seed1``) -> (summary, checkpoints)
-    of every sweep run, the reference and the study's settings included.
+    Parameters
+    ----------
+    runs : dict
+        Point name -> packing (e.g. ``seed1``) -> (summary, checkpoints) of
+        every sweep run (``sweep_points``): the reference, the study's settings
+        and the same-rate references included.
+    benchmark : dict
+        The config's ``benchmark`` section.
+    study_loading : Loading
+        The study's loading.
+
+    Returns
+    -------
+    SweepSummary
+        One row per knob value (wall time in s, errors as fractions), the
+        table's title and the recommendation.
     """
     by_point = dict(runs)
     references = by_point.pop(REFERENCE)
     study_runs = by_point.pop(STUDY)
+    # packing -> platen speed -> the converged reference at that speed; the
+    # same-rate references stay rows of the table: the rate's own effect
+    same_rate = {seed: {platen_speed(run[0]): run} for seed, run in references.items()}
+    for point in [p for p in by_point if parse_point(p)[0] == SAME_RATE_REFERENCE]:
+        for seed, run in by_point[point].items():
+            same_rate.setdefault(seed, {})[platen_speed(run[0])] = run
 
-    def errors_over_seeds(point_runs: dict[str, tuple[dict, pd.DataFrame]]) -> dict:
+    def same_rate_reference(point: str, seed: str, summary: dict) -> tuple[dict, pd.DataFrame]:
+        speed = platen_speed(summary)
+        if speed not in same_rate.get(seed, {}):
+            raise ValueError(f"sweep point {point} ({seed}) loads at {speed} m/s, and no reference "
+                             f"run of that packing does (it has {sorted(same_rate.get(seed, {}))}); "
+                             "tradeoff.sweep_points names one per platen speed of the sweep")
+        return same_rate[seed][speed]
+
+    def errors_over_seeds(point: str, point_runs: dict[str, tuple[dict, pd.DataFrame]]) -> dict:
         return over_seeds([
-            compare(summary, references[seed][0], checkpoints, references[seed][1],
+            compare(run, references[seed], same_rate_reference(point, seed, run[0]),
                     study_wall_time=study_runs[seed][0]["wall_time"])
-            for seed, (summary, checkpoints) in point_runs.items()])
+            for seed, run in point_runs.items()])
 
-    study = errors_over_seeds(study_runs)
+    study = errors_over_seeds(STUDY, study_runs)
     rows = []
     for point, point_runs in by_point.items():
         knob, value = parse_point(point)
         rows.append({"knob": knob, "value": value, "study_setting": False,
-                     **errors_over_seeds(point_runs)})
+                     **errors_over_seeds(point, point_runs)})
     for knob in benchmark["knobs"]:  # the study's own value of every knob: one shared run
         value = getattr(study_loading, knob, 1.0)  # radius_scale 1: the sample as configured
         rows.append({"knob": knob, "value": float(value), "study_setting": True, **study})
     table = pd.DataFrame(rows).sort_values(["knob", "value"]).reset_index(drop=True)
     reference_seconds = fmean([summary["wall_time"] for summary, _ in references.values()])
     reference_steps = fmean([summary["steps"] for summary, _ in references.values()])
+    reference_speed = platen_speed(next(iter(references.values()))[0])
     title = (f"Run time against error, {benchmark['rock']}, mean over packing seeds "
              f"{', '.join(sorted(references))} (reference: {reference_seconds:.1f} s, "
-             f"{reference_steps:.0f} steps)")
+             f"{reference_steps:.0f} steps, {reference_speed:g} m/s; features against its "
+             "knobs at the point's platen speed, rate_feature_error: that run against it)")
     recommended = recommend(table, benchmark["tolerance"])
     recommendation = {"tolerance": benchmark["tolerance"], "recommended": recommended,
                       "study_uses": {k: getattr(study_loading, k, 1.0) for k in recommended}}

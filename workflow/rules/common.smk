@@ -15,7 +15,7 @@ ROCKS = list(config["rocks"])
 RUN_IDS = sorted({run for plan in RUNS.values() for run in plan})
 SPLITS = ["training", "verification"]
 BENCHMARK = config["benchmark"]
-SWEEP_POINTS = tradeoff.sweep_points(BENCHMARK)
+SWEEP_POINTS = tradeoff.sweep_points(BENCHMARK, config["loading"]["platen_speed"])
 
 
 wildcard_constraints:
@@ -283,7 +283,8 @@ def benchmark_settings():
 
 
 def sweep_summaries(wildcards):
-    # every point on each packing seed, against that seed's reference
+    # every point on each packing seed, against that seed's references (the
+    # converged one and one per other platen speed)
     return expand(rules.tradeoff_run.output.summary, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])
 
 

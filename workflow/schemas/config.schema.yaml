@@ -213,7 +213,7 @@ properties:
       rows: {type: string, enum: [until_failure, all], default: until_failure, description: "which checkpoints enter training and test-set scores"}
       coverage: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "nominal coverage of the split-conformal prediction intervals"}
   benchmark:
-    description: "the run-time-versus-error benchmark (`snakemake benchmark`), not part of the study"
+    description: "the run-time-versus-error benchmark (`snakemake tradeoff`), not part of the study"
     type: object
     additionalProperties: false
     default: {}
@@ -221,7 +221,7 @@ properties:
       rock: {type: string, default: rock1, description: "the rock whose runs are swept"}
       tolerance: {type: number, exclusiveMinimum: 0, default: 0.02, description: "E and UCS error a recommended setting may have"}
       reference:
-        description: "the converged reference run: loading knobs at their most accurate values"
+        description: "the converged reference run: loading knobs at their most accurate values (E, UCS, critical strain and failure time are compared with it; each point's features with these knobs at the point's own platen speed, a run of its own per speed)"
         type: object
         default: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 1000}
       knobs:
