@@ -14,23 +14,21 @@
 
 from __future__ import annotations
 
-import fcntl
 import json
-import os
-import shutil
 import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from failcast.engine.builder import EngineError, install_debian_packages
 from failcast.packing import Packing, pack_cylinder
 from failcast.parameters import PACKERS, GenGeoSettings
 
 SYSTEM_PYTHON = Path("/usr/bin/python3")
 GENGEO_PACKAGE = "python3-gengeo"
 GENGEO_SCRIPT = Path(__file__).with_name("gengeo_script.py")
-APT_LOCK_TIMEOUT = 900  # s: other jobs may hold the apt lock
+GENGEO_INSTALL_LOG = Path(tempfile.gettempdir()) / "failcast-gengeo-install.log"
 C_SEED_LIMIT = 2**32  # srand takes an unsigned int
 
 
@@ -54,24 +52,15 @@ def gengeo_importable() -> bool:
 
 
 def ensure_gengeo() -> None:
-    """Install Debian's GenGeo for the system Python if it cannot import it yet."""
+    """Install Debian's GenGeo for the system Python if it cannot import it yet
+    (apt-get's output goes to ``GENGEO_INSTALL_LOG``)."""
     if gengeo_importable():
         return
-    if os.geteuid() != 0 or shutil.which("apt-get") is None:
-        raise PackerError(f"packer 'gengeo' needs Debian's {GENGEO_PACKAGE} under {SYSTEM_PYTHON}; "
-                          f"install it with: apt-get install {GENGEO_PACKAGE}")
-    apt = ["apt-get", "-o", f"DPkg::Lock::Timeout={APT_LOCK_TIMEOUT}"]
-    environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-    # parallel jobs of one workflow may all get here: one installs, the others wait
-    with open(Path(tempfile.gettempdir()) / "failcast-gengeo-install.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if gengeo_importable():
-            return
-        for command in (apt + ["update", "-q"], apt + ["install", "-y", "-q", GENGEO_PACKAGE]):
-            result = subprocess.run(command, capture_output=True, text=True, env=environment)
-            if result.returncode != 0:
-                raise PackerError(f"installing {GENGEO_PACKAGE} failed: {' '.join(command)} "
-                                  f"exited {result.returncode}:\n{result.stderr[-2000:]}")
+    try:
+        install_debian_packages([GENGEO_PACKAGE], GENGEO_INSTALL_LOG, present=gengeo_importable)
+    except EngineError as error:
+        raise PackerError(f"packer 'gengeo' needs Debian's {GENGEO_PACKAGE} under "
+                          f"{SYSTEM_PYTHON}: {error}") from None
     if not gengeo_importable():
         raise PackerError(f"{GENGEO_PACKAGE} is installed but {SYSTEM_PYTHON} cannot import gengeo")
 

@@ -12,6 +12,7 @@ Command line: ``failcast-engine build`` (prints the binary's path) and
 from __future__ import annotations
 
 import argparse
+import fcntl
 import hashlib
 import json
 import os
@@ -21,6 +22,7 @@ import sys
 import tarfile
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,6 +37,7 @@ CACHE_DIR = Path(os.environ.get("FAILCAST_CACHE", REPO_ROOT / ".cache")) / "engi
 SOURCE_TARBALL = "liggghts_3.8.0+repack1.orig.tar.xz"
 SOURCE_TOP = "LIGGGHTS-PUBLIC-3.8.0"
 BUILD_PACKAGES = ["g++", "make", "xz-utils", "dpkg-dev", "libopenmpi-dev", "openmpi-bin"]
+APT_LOCK_TIMEOUT = 900  # s: another job may hold the apt lock
 DEB_SRC_LIST = Path("/etc/apt/sources.list.d/failcast-deb-src.sources")
 # CPU flags of the x86-64-v3 level (AVX2 and FMA among them); /proc/cpuinfo
 # calls LZCNT "abm"
@@ -192,16 +195,52 @@ def _run(cmd: list[str], log: Path | None = None, cwd: Path | None = None) -> No
         raise EngineError(f"command failed ({result.returncode}): {' '.join(cmd)}{where}")
 
 
+def apt_get(*arguments: str) -> list[str]:
+    """An unattended apt-get command line that waits for a package lock another job holds."""
+    return ["env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "-o",
+            f"DPkg::Lock::Timeout={APT_LOCK_TIMEOUT}", *arguments]
+
+
+def install_debian_packages(packages: list[str], log: Path,
+                            present: Callable[[], bool] | None = None) -> None:
+    """Install Debian packages with apt-get (the project's one place that does).
+
+    Parameters
+    ----------
+    packages : list of str
+        Debian package names.
+    log : Path
+        apt-get's output is appended here; an error names it.
+    present : callable, optional
+        Says whether what the packages provide is there.  Jobs of one workflow
+        may ask for the same packages at once: one installs while the others
+        wait on a lock, then skip the install when ``present()`` is true.
+
+    Raises
+    ------
+    EngineError
+        Not root, no apt-get, or apt-get failed (the message names ``log``).
+    """
+    if os.geteuid() != 0 or shutil.which("apt-get") is None:
+        raise EngineError(f"installing needs root and apt-get; install: {' '.join(packages)}")
+    Path(log).parent.mkdir(parents=True, exist_ok=True)
+    with open(Path(tempfile.gettempdir()) / "failcast-apt-install.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if present is not None and present():
+            return
+        _run(apt_get("update", "-q"), log)
+        _run(apt_get("install", "-y", "-q", *packages), log)
+
+
 def ensure_build_dependencies(log: Path) -> None:
     """Install the compiler, MPI and apt source tools on Debian if missing."""
-    missing = [tool for tool in ("mpic++", "make", "xz", "dpkg-source") if shutil.which(tool) is None]
-    if not missing:
-        return
-    if os.geteuid() != 0 or shutil.which("apt-get") is None:
-        raise EngineError(f"missing build tools {missing}; install: {' '.join(BUILD_PACKAGES)}")
-    _run(["apt-get", "update", "-q"], log)
-    env_cmd = ["env", "DEBIAN_FRONTEND=noninteractive", "apt-get", "install", "-y", "-q"]
-    _run(env_cmd + BUILD_PACKAGES, log)
+    tools = ("mpic++", "make", "xz", "dpkg-source")
+
+    def present() -> bool:
+        return all(shutil.which(tool) is not None for tool in tools)
+
+    if not present():
+        install_debian_packages(BUILD_PACKAGES, log, present)
 
 
 def _ensure_deb_src_entry() -> None:
@@ -222,11 +261,11 @@ def fetch_source(log: Path) -> Path:
         return tarball
     source_dir.mkdir(parents=True, exist_ok=True)
     _ensure_deb_src_entry()
-    _run(["apt-get", "update", "-q"], log)
+    _run(apt_get("update", "-q"), log)
     # apt-get source also asks for the Debian patch tarball, which the archive
     # no longer serves, and then exits non-zero: only the orig tarball matters.
     with open(log, "ab") as handle:
-        subprocess.run(["apt-get", "source", "--download-only", "liggghts"], cwd=source_dir,
+        subprocess.run(apt_get("source", "--download-only", "liggghts"), cwd=source_dir,
                        stdout=handle, stderr=subprocess.STDOUT)
     if not tarball.exists():
         raise EngineError(f"apt-get source did not deliver {SOURCE_TARBALL}; see {log}")
