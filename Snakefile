@@ -18,6 +18,7 @@ include: "workflow/rules/dataset.smk"
 include: "workflow/rules/learn.smk"
 include: "workflow/rules/outputs.smk"
 include: "workflow/rules/tradeoff.smk"
+include: "workflow/rules/validation.smk"
 
 
 rule all:

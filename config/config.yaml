@@ -153,3 +153,7 @@ benchmark:
   seeds: [1, 2, 3]   # packings; each point's error is its mean over them
   runs_per_rock: [2, 4, 6, 8, 10]
   checkpoint_strides: [1, 2, 4]
+
+# `snakemake --cores 2 esys_validation`: one sample in failcast's LIGGGHTS and in
+# ESyS-Particle side by side (not part of the study; installs ESyS with apt-get).
+# Its settings, section `validation`, keep the schema's defaults here.

@@ -167,6 +167,7 @@ def display_edits(config: dict) -> dict:
 def first_rock_dropped(config: dict) -> dict:
     del config["rocks"]["rock1"]
     config["benchmark"]["rock"] = "rock2"
+    config["validation"] = {"rock": "rock2"}
     return config
 
 

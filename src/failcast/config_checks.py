@@ -13,7 +13,8 @@ packing, at training) is refused before any job starts:
 - the grouped protocol has at least as many training runs as folds;
 - no time step fraction exceeds the engine's ``dt_safety`` guard;
 - the largest particle fits the cylinder;
-- the benchmark's rock, reference keys and knobs exist.
+- the benchmark's rock, reference keys and knobs exist;
+- the ESyS validation's rock exists (with laboratory ranges when it is calibrated).
 """
 
 from __future__ import annotations
@@ -76,14 +77,19 @@ def integers_are_integers(config: dict) -> list[str]:
 # ---- rocks
 
 
+def missing_laboratory_ranges(rock: dict) -> list[str]:
+    """The laboratory ranges a calibration of ``rock`` aims at and its config lacks."""
+    return [name for name in KNOBS if name not in rock["laboratory"]]
+
+
 def laboratory_ranges_for_calibration(config: dict) -> list[str]:
     if not config["calibration"]["enabled"]:
         return []
     return [f"rocks.{rock_id}.laboratory.{name}: missing, and calibration.enabled is true "
             f"(the calibration aims at the middle of it); give the range or set "
             f"calibration.enabled: false"
-            for rock_id, rock in config["rocks"].items() for name in KNOBS
-            if name not in rock["laboratory"]]
+            for rock_id, rock in config["rocks"].items()
+            for name in missing_laboratory_ranges(rock)]
 
 
 def _outside(name: str, value: float) -> str | None:
@@ -214,6 +220,20 @@ def benchmark_names_are_known(config: dict) -> list[str]:
     return problems
 
 
+def validation_rock_is_known(config: dict) -> list[str]:
+    validation = config["validation"]
+    rock = config["rocks"].get(validation["rock"])
+    if rock is None:
+        return [f"validation.rock: {validation['rock']!r} is no rock of the config; "
+                f"known: {', '.join(config['rocks'])}"]
+    if validation["paper_micro"]:
+        return []
+    return [f"validation.paper_micro: false (calibrated micro-parameters) needs "
+            f"rocks.{validation['rock']}.laboratory.{name}, which the calibration aims at"
+            for name in missing_laboratory_ranges(rock)]
+
+
 CHECKS = [laboratory_ranges_for_calibration, design_spreads_are_known,
           changed_micro_parameters_stay_valid, paper_numbers_are_unique, particles_fit_the_cylinder,
-          time_steps_pass_the_guard, folds_fit_the_runs, benchmark_names_are_known]
+          time_steps_pass_the_guard, folds_fit_the_runs, benchmark_names_are_known,
+          validation_rock_is_known]

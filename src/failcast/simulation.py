@@ -75,6 +75,12 @@ def sample_statistics(data_file: Path, sample: Sample) -> dict:
     }
 
 
+def platen_spring(sample: Sample, micro: MicroParameters, loading: Loading) -> float:
+    """Normal spring of a particle's contact with a platen (N/m): an r_max bond's
+    normal stiffness, pi/2 E_b r_max, times ``loading.platen_stiffness``."""
+    return loading.platen_stiffness * math.pi / 2 * micro.E_b * sample.r_max
+
+
 def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: MicroParameters,
                             loading: Loading) -> Path:
     folder = Path(folder)
@@ -82,8 +88,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
     write_platen_stl(folder / "top.stl", half_width, sample.height, "top")
     write_platen_stl(folder / "bottom.stl", half_width, 0.0, "bottom")
     skin = loading.skin_fraction * sample.r_min
-    # an r_max bond's normal stiffness, pi/2 E_b r_max, times the platen factor
-    platen_kn = loading.platen_stiffness * math.pi / 2 * micro.E_b * sample.r_max
+    platen_kn = platen_spring(sample, micro, loading)
     longest_bond = 2 * sample.r_max * (1 + sample.gap_tolerance)
     parameters = {
         "bonds_per_atom": stats["max_bonds_per_particle"],
@@ -128,11 +133,12 @@ def _final_state_commands(wanted: bool) -> str:
     return "write_data final.data" if wanted else "# no final-state data file"
 
 
-def read_checkpoints(path: Path) -> pd.DataFrame:
+def read_checkpoints(path: Path, columns: list[str] = CHECKPOINT_COLUMNS) -> pd.DataFrame:
+    """A checkpoint table as an engine printed it, refused unless its columns are ``columns``."""
     if not path.exists():
         raise engine.EngineError(f"the engine wrote no checkpoint file {path}; see the log beside it")
     table = pd.read_csv(path, sep=r"\s+")
-    if list(table.columns) != CHECKPOINT_COLUMNS:
+    if list(table.columns) != columns:
         raise engine.EngineError(f"{path}: unexpected columns {list(table.columns)}")
     return table
 

@@ -15,6 +15,7 @@ ROCKS = list(config["rocks"])
 RUN_IDS = sorted({run for plan in RUNS.values() for run in plan})
 SPLITS = ["training", "verification"]
 BENCHMARK = config["benchmark"]
+VALIDATION = config["validation"]
 SWEEP_POINTS = tradeoff.sweep_points(BENCHMARK)
 
 
@@ -53,10 +54,10 @@ def run_summaries(design, run_ids):
     return expand(rules.simulate.output.summary, design=design, run=run_ids)
 
 
-def engine_and_calibration(rock):
-    """The engine, and the rock's calibration when the study calibrates."""
+def engine_and_calibration(rock, calibrated=config["calibration"]["enabled"]):
+    """The engine, and the rock's calibration when the study calibrates (or ``calibrated`` says)."""
     inputs = {"engine": rules.engine.output.record}
-    if config["calibration"]["enabled"]:
+    if calibrated:
         inputs["calibration"] = rules.calibrate.output.report.format(rock=rock)
     return inputs
 
@@ -289,3 +290,15 @@ def sweep_summaries(wildcards):
 
 def sweep_tables(wildcards):
     return expand(rules.tradeoff_run.output.table, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])
+
+
+# ---- ESyS-Particle side by side (`snakemake --cores 2 esys_validation`)
+
+
+def validation_inputs(wildcards):
+    """The engine, and the rock's calibration when the validation takes calibrated micro-parameters."""
+    return engine_and_calibration(VALIDATION["rock"], calibrated=not VALIDATION["paper_micro"])
+
+
+def validation_settings():
+    return configuration.normalised(VALIDATION)

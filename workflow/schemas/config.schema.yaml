@@ -230,3 +230,18 @@ properties:
       seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}, default: [1, 2, 3], description: "packing seeds every point runs on (failure is chaotic: errors are averaged over packings)"}
       runs_per_rock: {type: array, items: {type: integer, minimum: 1}, default: [2, 4, 6, 8, 10]}
       checkpoint_strides: {type: array, items: {type: integer, minimum: 1}, default: [1, 2, 4]}
+  validation:
+    description: "`snakemake esys_validation`: one sample compressed by failcast's LIGGGHTS and by ESyS-Particle 2.3.5 (Debian's, installed by the target), side by side, with ESyS's linear contact of unbonded pairs whatever loading.contact_model says; not part of the study"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rock: {type: string, default: rock1, description: "the rock whose geometry and micro-parameters are used"}
+      seed: {type: integer, minimum: 0, default: 1, description: "packing seed of the one sample both engines compress"}
+      paper_micro: {type: boolean, default: true, description: "true: the rock's micro-parameters of this config (the paper's); false: its calibrated ones (results/calibration/<rock>.json)"}
+      ranks: {type: integer, minimum: 1, default: 1, description: "MPI ranks of the LIGGGHTS runs and worker processes of the ESyS run (ESyS adds a master rank that steers them, so it runs on at least 2)"}
+      gap_tolerance: {type: ["number", "null"], minimum: 0, default: 1.0e-6, description: "bond partners' largest surface gap / smaller radius; null: sample.gap_tolerance. The default bonds touching pairs only: ESyS's bond rest length is r_i + r_j, not the initial distance, so a bond across a gap starts in tension there and the strongest break at once"}
+      bond_damping: {type: number, minimum: 0, default: 0.0, description: "LIGGGHTS bond damping (fraction of critical) of the compared run; ESyS's bond has none"}
+      esys_viscosity: {type: number, minimum: 0, default: 0.0, description: "ESyS global viscous damping (LinDampingPrms and RotDampingPrms viscosity, 1/s); 0 leaves them out"}
+      study_damping_run: {type: boolean, default: true, description: "also run LIGGGHTS with the study's loading.bond_damping on the same sample, to show what the damping choice changes"}
+      timeout: {type: number, exclusiveMinimum: 0, default: 14400, description: "time limit of the ESyS run (s)"}
