@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from failcast.esys_validation import EsysError, EsysSettings, esys_installed, run_esys, validate
+from failcast.schema import default
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 pytestmark = [
@@ -20,9 +21,9 @@ pytestmark = [
                               "esysparticle or mpirun on the PATH)"),
 ]
 
-# touching pairs only: ESyS's bond rest length is r_i + r_j, so on this
-# sample both engines start with every bond unstressed
-TOUCHING = dataclasses.replace(SMALL_CYLINDER, gap_tolerance=1e-6)
+# touching pairs only, as the validation bonds them: ESyS's bond rest length
+# is r_i + r_j, so both engines start with every bond unstressed
+TOUCHING = dataclasses.replace(SMALL_CYLINDER, gap_tolerance=default("validation", "gap_tolerance"))
 
 
 @pytest.fixture(scope="module")
