@@ -15,6 +15,7 @@ from failcast import config as configuration
 from failcast import esys_driver as driver
 from failcast.datafile import read_data_file
 from failcast.esys_validation import (
+    AS_ESYS,
     ESYS_COLUMNS,
     EngineRun,
     EsysSettings,
@@ -23,7 +24,7 @@ from failcast.esys_validation import (
 )
 from failcast.macro import macro_properties
 from failcast.quantities import CHECKPOINT_COLUMNS
-from failcast.simulation import pack_sample, read_checkpoints
+from failcast.simulation import pack_sample, platen_spring, read_checkpoints
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 
@@ -172,10 +173,25 @@ def test_an_unknown_validation_rock_is_named():
         configuration.validate(config)
 
 
+AS_ESYS_LOADING = dataclasses.replace(SMALL_LOADING, **AS_ESYS)
+
+
+def test_the_driver_gets_the_loading_and_a_wall_as_stiff_as_the_platens(tmp_path):
+    settings = driver_settings(tmp_path, tmp_path / "sample.data", SMALL_CYLINDER, SMALL_ROCK,
+                               AS_ESYS_LOADING, 1e-8, EsysSettings())
+    assert settings["platen_speed"] == SMALL_LOADING.platen_speed
+    assert settings["checkpoint_every"] == SMALL_LOADING.checkpoint_every
+    # an ESyS wall's spring is pi r K: an r_max particle meets the LIGGGHTS platen's spring
+    spring = platen_spring(SMALL_CYLINDER, SMALL_ROCK, AS_ESYS_LOADING)
+    assert math.pi * SMALL_CYLINDER.r_max * settings["wall_modulus"] == pytest.approx(spring)
+
+
 @pytest.mark.parametrize("micro, loading, problem", [
-    (dataclasses.replace(SMALL_ROCK, radius_multiplier=1.5), SMALL_LOADING, "radius_multiplier"),
-    (SMALL_ROCK, dataclasses.replace(SMALL_LOADING, contact_model="hertz"), "contact_model"),
-    (SMALL_ROCK, dataclasses.replace(SMALL_LOADING, bending_factor=1.0), "bending_factor"),
+    (dataclasses.replace(SMALL_ROCK, radius_multiplier=1.5), AS_ESYS_LOADING, "radius_multiplier"),
+    (SMALL_ROCK, dataclasses.replace(AS_ESYS_LOADING, contact_model="hertz"), "contact_model"),
+    (SMALL_ROCK, dataclasses.replace(AS_ESYS_LOADING, bending_factor=1.0), "bending_factor"),
+    (SMALL_ROCK, dataclasses.replace(AS_ESYS_LOADING, restitution=0.5), "restitution"),
+    (SMALL_ROCK, SMALL_LOADING, "restitution|contact_delay"),  # the study's settings
 ])
 def test_a_setting_esys_cannot_express_is_refused(tmp_path, micro, loading, problem):
     with pytest.raises(ValueError, match=problem):

@@ -10,7 +10,14 @@ import dataclasses
 import numpy as np
 import pytest
 
-from failcast.esys_validation import EsysError, EsysSettings, esys_installed, run_esys, validate
+from failcast.esys_validation import (
+    AS_ESYS,
+    EsysError,
+    EsysSettings,
+    esys_installed,
+    run_esys,
+    validate,
+)
 from failcast.schema import default
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
@@ -78,5 +85,5 @@ def test_a_failing_driver_stops_with_its_error_and_log(tmp_path):
     broken = tmp_path / "broken.data"
     broken.write_text("LIGGGHTS data file\n\n1 atoms\n0 bonds\n")  # no box, no atoms
     with pytest.raises(EsysError, match=r"DriverError: .*broken.data.*log: .*esys.log"):
-        run_esys(tmp_path / "run", broken, TOUCHING, SMALL_ROCK, SMALL_LOADING, 1e-8,
-                 EsysSettings(timeout=300))
+        run_esys(tmp_path / "run", broken, TOUCHING, SMALL_ROCK,
+                 dataclasses.replace(SMALL_LOADING, **AS_ESYS), 1e-8, EsysSettings(timeout=300))

@@ -12,9 +12,13 @@ critical strain are defined identically.
 The engine's defaults are ESyS-Particle's conventions (bond radius half the
 initial centre distance, lever arm ``r_i L/(r_i + r_j)``, bending moment half
 of ``k_b`` times the angle, broken pairs in a linear frictional contact with
-``FrictionPrms``' stiffness from E_b); the validation refuses settings that
-leave them (``driver_settings``) and always compares with the linear contact.
-What still differs by construction (ESyS facts read from its 2.3.5 source):
+``FrictionPrms``' stiffness from E_b).  The compared LIGGGHTS run also takes
+the loading settings in which ESyS has no choice (``AS_ESYS``): the linear
+contact, no contact dashpot (restitution 1: ``FrictionPrms`` is a spring and
+Coulomb friction), a broken pair's contact from the next step (ESyS's
+``TSubLattice::updateInteractions`` rebuilds the contacts in the step a bond
+breaks), and ``driver_settings`` refuses a loading that leaves them.  What
+still differs by construction (ESyS facts read from its 2.3.5 source):
 
 - bond: ESyS's BrittleBeam is a total formulation (forces from the current
   relative position and orientation), failcast's incremental (shear force
@@ -24,15 +28,15 @@ What still differs by construction (ESyS facts read from its 2.3.5 source):
   The validation therefore bonds touching pairs only by default
   (``validation.gap_tolerance``);
 - unbonded contacts: ESyS's Coulomb friction has a static and a dynamic
-  coefficient, both set to the loading's one; LIGGGHTS' contact also has a
-  dashpot from the coefficient of restitution, ESyS's none;
+  coefficient, both set to the loading's one;
 - platens: ESyS's walls are frictionless planes with a spring pi r K per
   particle (K chosen so an r_max particle meets failcast's platen spring);
   failcast's platens are frictional meshes with one spring for every particle;
 - damping: ESyS's bond has none; the compared failcast run uses the bond
   damping ``bond_damping`` (default none) and ESyS the global viscous damping
-  ``esys_viscosity`` (default none); a further failcast run with the
-  study's bond damping shows what the choice changes;
+  ``esys_viscosity`` (default none); a further failcast run at the study's
+  own settings (its bond damping, contact dashpot and contact delay) shows
+  what those choices change;
 - integration: ESyS steps velocities then positions (symplectic Euler),
   LIGGGHTS uses velocity Verlet.
 
@@ -75,9 +79,11 @@ ESYS_PACKAGES = ["esys-particle", "python3-gengeo"]
 DRIVER = Path(__file__).with_name("esys_driver.py")
 # what the ESyS driver writes: the deck's checkpoint columns without its window statistics
 ESYS_COLUMNS = [column for column in CHECKPOINT_COLUMNS if column not in WINDOW_COLUMNS]
-# ESyS-Particle's conventions, which the engine's defaults follow
-ESYS_CONTACT_MODEL = "linear"
-ESYS_BENDING_FACTOR = 0.5
+# the loading settings with which LIGGGHTS does what ESyS-Particle does: its
+# linear frictional contact, without a dashpot, from the step after a break;
+# half of k_b times the bending angle as bending moment
+AS_ESYS = {"contact_model": "linear", "restitution": 1.0, "contact_delay": 1,
+           "bending_factor": 0.5}
 # a rank waiting for another yields its core (Open MPI otherwise spins)
 YIELD_WHEN_IDLE = {"OMPI_MCA_mpi_yield_when_idle": "1"}
 
@@ -129,18 +135,16 @@ def driver_settings(folder: Path, data_file: Path, sample: Sample, micro: MicroP
     Raises
     ------
     ValueError
-        A setting ESyS-Particle cannot express: a bond radius multiplier, a
-        contact model other than its linear one, another bending factor.
+        A setting ESyS-Particle cannot express: a bond radius multiplier, or
+        a loading setting other than ``AS_ESYS`` says.
     """
     if micro.radius_multiplier != 1.0:
         raise ValueError(f"radius_multiplier {micro.radius_multiplier}: ESyS's BrittleBeamPrms "
                          "has none (its bond radius is half the bond's length)")
-    if loading.contact_model != ESYS_CONTACT_MODEL:
-        raise ValueError(f"loading contact_model {loading.contact_model!r}: ESyS's unbonded "
-                         f"contact (FrictionPrms) is the {ESYS_CONTACT_MODEL!r} one")
-    if loading.bending_factor != ESYS_BENDING_FACTOR:
-        raise ValueError(f"loading bending_factor {loading.bending_factor}: ESyS's bond applies "
-                         f"{ESYS_BENDING_FACTOR} x k_b x its bending angle")
+    for key, value in AS_ESYS.items():
+        if getattr(loading, key) != value:
+            raise ValueError(f"loading {key} {getattr(loading, key)!r}: ESyS-Particle's is "
+                             f"{value!r} (esys_validation.AS_ESYS)")
     folder = Path(folder).resolve()
     return {
         "data_file": str(Path(data_file).resolve()),
@@ -334,14 +338,15 @@ def comparison_table(liggghts: EngineRun, esys: EngineRun,
 
 def validate(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading, *,
              bond_damping: float, esys: EsysSettings, ranks: int = default("validation", "ranks"),
-             study_damping: float | None = None, binary: Path | None = None) -> list[EngineRun]:
+             study_run: bool = False, binary: Path | None = None) -> list[EngineRun]:
     """Both engines on one sample.
 
     Packs and bonds ``sample`` into ``folder/sample.data``, then compresses it
     with failcast's LIGGGHTS at bond damping ``bond_damping`` (fraction of
-    critical), with ESyS-Particle at that run's time step and, if
-    ``study_damping`` is given, with LIGGGHTS once more at that bond damping.
-    ``micro.damping`` is replaced by these.
+    critical) and ``loading`` with the settings of ``AS_ESYS``, with
+    ESyS-Particle at that run's time step and, if ``study_run``, with
+    LIGGGHTS once more at ``micro`` and ``loading`` as given (the study's
+    settings).
 
     Returns
     -------
@@ -352,18 +357,18 @@ def validate(folder: Path, sample: Sample, micro: MicroParameters, loading: Load
     folder.mkdir(parents=True, exist_ok=True)
     data_file = folder / "sample.data"
     pack_sample(sample, data_file)
-
-    def liggghts(name: str, damping: float) -> EngineRun:
-        return run_liggghts(folder / name, data_file, sample,
-                            dataclasses.replace(micro, damping=damping), loading, ranks=ranks,
-                            binary=binary, label=f"LIGGGHTS (failcast), bond damping {damping:g}")
-
-    compared = liggghts("liggghts", bond_damping)
+    as_esys = dataclasses.replace(loading, **AS_ESYS)
+    compared = run_liggghts(folder / "liggghts", data_file, sample,
+                            dataclasses.replace(micro, damping=bond_damping), as_esys,
+                            ranks=ranks, binary=binary,
+                            label=f"LIGGGHTS (failcast), bond damping {bond_damping:g}")
     esys_label = "ESyS-Particle" + (f", viscosity {esys.viscosity:g}/s" if esys.viscosity else "")
-    runs = [compared, run_esys(folder / "esys", data_file, sample, micro, loading,
+    runs = [compared, run_esys(folder / "esys", data_file, sample, micro, as_esys,
                                compared.time_step, esys, label=esys_label)]
-    if study_damping is not None:
-        runs.append(liggghts("liggghts_study_damping", study_damping))
+    if study_run:
+        runs.append(run_liggghts(folder / "liggghts_study_settings", data_file, sample, micro,
+                                 loading, ranks=ranks, binary=binary,
+                                 label="LIGGGHTS (failcast), the study's settings"))
     return runs
 
 
@@ -398,7 +403,7 @@ def validation_target(outputs: dict[str, str], *, engine_record: str, calibratio
     validation, sample_settings, loading_settings : dict
         The config's ``validation``, ``sample`` and ``loading`` sections.
         The sample's bond gap tolerance is ``validation.gap_tolerance`` unless
-        that is null; the contact model is always ESyS's linear one.
+        that is null.
     """
     gap_tolerance = validation["gap_tolerance"]
     if gap_tolerance is not None:
@@ -412,7 +417,7 @@ def validation_target(outputs: dict[str, str], *, engine_record: str, calibratio
     sample, micro, loading = run_parameters(
         rock["geometry"], sample_settings, loading_settings,
         rock_micro(rock, None if validation["paper_micro"] else calibration),
-        validation["seed"], contact_model=ESYS_CONTACT_MODEL)
+        validation["seed"])
     folder = Path(outputs["table"]).parent
     folder.mkdir(parents=True, exist_ok=True)
     ensure_esys(folder / "install.log")
@@ -421,7 +426,7 @@ def validation_target(outputs: dict[str, str], *, engine_record: str, calibratio
                                       viscosity=validation["esys_viscosity"],
                                       timeout=validation["timeout"]),
                     ranks=validation["ranks"],
-                    study_damping=micro.damping if validation["study_damping_run"] else None,
+                    study_run=validation["study_settings_run"],
                     binary=binary_from_record(engine_record))
     particles = int(runs[0].checkpoints.particles.iloc[0])
     title = (f"{rock_id}: failcast's LIGGGHTS and ESyS-Particle on one sample "
@@ -433,7 +438,8 @@ def validation_target(outputs: dict[str, str], *, engine_record: str, calibratio
     write_checkpoints(runs, Path(outputs["checkpoints"]))
     summary = {"rock": rock_id, "micro_source": micro_source,
                "sample": dataclasses.asdict(sample), "micro": dataclasses.asdict(micro),
-               "loading": dataclasses.asdict(loading), "validation": validation,
+               "loading": dataclasses.asdict(loading), "compared_loading_as_esys": AS_ESYS,
+               "validation": validation,
                "esys_version": json.loads((folder / "esys" / "esys.json").read_text())[
                    "esys_version"],
                "runs": {run.label: {**_values(run), "sanity": run.sanity} for run in runs}}

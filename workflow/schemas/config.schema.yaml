@@ -231,7 +231,7 @@ properties:
       runs_per_rock: {type: array, items: {type: integer, minimum: 1}, default: [2, 4, 6, 8, 10]}
       checkpoint_strides: {type: array, items: {type: integer, minimum: 1}, default: [1, 2, 4]}
   validation:
-    description: "`snakemake esys_validation`: one sample compressed by failcast's LIGGGHTS and by ESyS-Particle 2.3.5 (Debian's, installed by the target), side by side, with ESyS's linear contact of unbonded pairs whatever loading.contact_model says; not part of the study"
+    description: "`snakemake esys_validation`: one sample compressed by failcast's LIGGGHTS and by ESyS-Particle 2.3.5 (Debian's, installed by the target), side by side, the compared LIGGGHTS run with the loading settings in which ESyS has no choice (linear contact without a dashpot, a broken pair's contact from the next step: failcast.esys_validation.AS_ESYS); not part of the study"
     type: object
     additionalProperties: false
     default: {}
@@ -243,5 +243,5 @@ properties:
       gap_tolerance: {type: ["number", "null"], minimum: 0, default: 1.0e-5, description: "bond partners' largest surface gap / smaller radius; null: sample.gap_tolerance. The default bonds touching pairs only: ESyS's bond rest length is r_i + r_j, not the initial distance, so a bond across a gap starts in tension there and the strongest break at once. GenGeo's sphere fit leaves touching spheres up to about 5e-6 of the smaller radius apart (its tolerance_mm), so 1e-6 would leave most of them unbonded; the project's packer places them exactly"}
       bond_damping: {type: number, minimum: 0, default: 0.0, description: "LIGGGHTS bond damping (fraction of critical) of the compared run; ESyS's bond has none"}
       esys_viscosity: {type: number, minimum: 0, default: 0.0, description: "ESyS global viscous damping (LinDampingPrms and RotDampingPrms viscosity, 1/s); 0 leaves them out"}
-      study_damping_run: {type: boolean, default: true, description: "also run LIGGGHTS with the study's loading.bond_damping on the same sample, to show what the damping choice changes"}
+      study_settings_run: {type: boolean, default: true, description: "also run LIGGGHTS at the study's own loading settings (its bond damping, contact dashpot, contact delay) on the same sample, to show what they change against the run made as ESyS runs"}
       timeout: {type: number, exclusiveMinimum: 0, default: 14400, description: "time limit of the ESyS run (s)"}
