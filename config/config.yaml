@@ -104,7 +104,7 @@ calibration:
   max_runs: 8
   relative_tolerance: 0.02   # E and UCS within 2 % of the middle of the lab range
   poisson_tolerance: 0.01
-  poisson: closest   # nu_b reaches about +0.02 of Poisson's ratio: report, do not fail
+  poisson: closest   # a target beyond the stiffness ratio's bound is reported, not failed
 
 sample:
   seed: 1

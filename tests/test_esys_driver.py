@@ -188,6 +188,7 @@ def test_the_driver_gets_the_loading_and_a_wall_as_stiff_as_the_platens(tmp_path
 
 @pytest.mark.parametrize("micro, loading, problem", [
     (dataclasses.replace(SMALL_ROCK, radius_multiplier=1.5), AS_ESYS_LOADING, "radius_multiplier"),
+    (dataclasses.replace(SMALL_ROCK, stiffness_ratio=4.0), AS_ESYS_LOADING, "stiffness_ratio"),
     (SMALL_ROCK, dataclasses.replace(AS_ESYS_LOADING, contact_model="hertz"), "contact_model"),
     (SMALL_ROCK, dataclasses.replace(AS_ESYS_LOADING, bending_factor=1.0), "bending_factor"),
     (SMALL_ROCK, dataclasses.replace(AS_ESYS_LOADING, restitution=0.5), "restitution"),

@@ -135,12 +135,17 @@ def driver_settings(folder: Path, data_file: Path, sample: Sample, micro: MicroP
     Raises
     ------
     ValueError
-        A setting ESyS-Particle cannot express: a bond radius multiplier, or
-        a loading setting other than ``AS_ESYS`` says.
+        A setting ESyS-Particle cannot express: a bond radius multiplier, a
+        stiffness ratio other than 2(1 + nu_b), or a loading setting other
+        than ``AS_ESYS`` says.
     """
     if micro.radius_multiplier != 1.0:
         raise ValueError(f"radius_multiplier {micro.radius_multiplier}: ESyS's BrittleBeamPrms "
                          "has none (its bond radius is half the bond's length)")
+    if not np.isclose(micro.stiffness_ratio, micro.isotropic_stiffness_ratio):
+        raise ValueError(f"stiffness_ratio {micro.stiffness_ratio}: ESyS's BrittleBeamPrms ties "
+                         f"the shear spring to nu_b, 2(1 + nu_b) = "
+                         f"{micro.isotropic_stiffness_ratio}")
     for key, value in AS_ESYS.items():
         if getattr(loading, key) != value:
             raise ValueError(f"loading {key} {getattr(loading, key)!r}: ESyS-Particle's is "
