@@ -133,7 +133,7 @@ learning:
   seed: 0
   shap_samples: 1000
   repeats: 10             # seeded 80/20 splits: mean ± std of the test-set scores
-  failure: stress_below_90  # chosen with results/tables/failure_definitions.md (README)
+  failure: stress_below_90  # chosen with results/paper/tables/failure_definitions.md (README)
   rows: until_failure     # the paper predicts until failure
   coverage: 0.9           # nominal coverage of the prediction intervals
 

@@ -207,8 +207,12 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
     path.write_text(yaml.safe_dump(config))
     assert rock_cli(["tiny", "--config", str(path), "--out", str(tmp_path / "run"),
                      "--c_b", "50e6"]) == 0
-    printed = capsys.readouterr().out
-    assert "ucs" in printed and (tmp_path / "run" / "checkpoints.parquet").exists()
+    printed = capsys.readouterr()
+    assert "ucs" in printed.out and (tmp_path / "run" / "checkpoints.parquet").exists()
     summary = json.loads((tmp_path / "run" / "macro.json").read_text())
     assert summary["micro"]["c_b"] == 50e6
+    # a progress line per checkpoint on standard error, the peak reached being the UCS
+    progress = [line for line in printed.err.splitlines() if line.startswith("step ")]
+    assert len(progress) == len(pd.read_parquet(tmp_path / "run" / "checkpoints.parquet"))
+    assert f"(peak so far {summary['ucs'] / 1e6:.2f})" in progress[-1]
     assert rock_cli(["nope", "--config", str(path), "--out", str(tmp_path / "x")]) == 1

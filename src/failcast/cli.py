@@ -35,6 +35,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, help="packing seed (default: the config's)")
     parser.add_argument("--ranks", type=int, default=1, help="MPI ranks for LIGGGHTS")
     parser.add_argument("--dumps", action="store_true", help="per-particle views before/after")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress line per checkpoint on standard error")
     args = parser.parse_args(argv)
     try:
         config = configuration.load(args.config)
@@ -48,7 +50,8 @@ def main(argv: list[str] | None = None) -> int:
         sample, micro, loading = run_parameters(rock["geometry"], config["sample"],
                                                 config["loading"], {**rock["micro"], **overrides},
                                                 args.seed, particle_dumps=args.dumps)
-        result = run_compression(args.out, sample, micro, loading, ranks=args.ranks)
+        result = run_compression(args.out, sample, micro, loading, ranks=args.ranks,
+                                 progress=None if args.quiet else sys.stderr)
     except (configuration.ConfigError, EngineError, MacroError, PackerError, UnphysicalRun,
             ValueError) as error:
         print(f"failcast-rock: {error}", file=sys.stderr)

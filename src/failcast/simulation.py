@@ -26,6 +26,7 @@ import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 import pandas as pd
@@ -42,6 +43,7 @@ from failcast.macro import (
     with_time_to_failure,
 )
 from failcast.parameters import CONTACT_MODELS, Loading, MicroParameters, Sample
+from failcast.progress import CheckpointProgress
 from failcast.quantities import CHECKPOINT_COLUMNS
 from failcast.sanity import UnphysicalRun, check_run
 
@@ -148,7 +150,8 @@ def read_checkpoints(path: Path, columns: list[str] = CHECKPOINT_COLUMNS) -> pd.
 def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
                     *, sample_file: Path | None = None, ranks: int = 1,
                     launcher: str = "mpirun", timeout: float | None = None,
-                    labels: dict | None = None, binary: Path | None = None) -> RunResult:
+                    labels: dict | None = None, binary: Path | None = None,
+                    progress: TextIO | None = None) -> RunResult:
     """Compress one bonded sample in LIGGGHTS until it has failed.
 
     Parameters
@@ -174,6 +177,9 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
         ``macro.json``.
     binary : Path, optional
         The LIGGGHTS binary; by default the one built from the current sources.
+    progress : text stream, optional
+        Where to report each checkpoint while the run goes (step, strain,
+        stress against the peak, broken bonds, time left); none by default.
 
     Returns
     -------
@@ -208,8 +214,10 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     started = time.perf_counter()
     stop_reason = ERROR
     try:
+        watcher = None if progress is None else CheckpointProgress(
+            folder / "checkpoints.txt", loading, (labels or {}).get("run", ""), progress)
         log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout,
-                              binary=binary)
+                              binary=binary, while_running=watcher)
         wall_time = time.perf_counter() - started
         checkpoints = read_checkpoints(folder / "checkpoints.txt")
         check_run(checkpoints, stats["particles"], sample.cross_section)

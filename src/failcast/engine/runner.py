@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 from failcast.engine.builder import EngineError, binary_path, build_key
@@ -12,6 +14,7 @@ from failcast.engine.launch import launch
 from failcast.outputs import read_json
 
 LAST_LINES = 5  # of the log, in an error that has no ERROR line to name
+WATCH_INTERVAL = 2.0  # s between progress reports of a running engine
 
 
 def _first_error_line(text: str) -> str | None:
@@ -58,15 +61,18 @@ def _check_runnable(binary: Path) -> None:
 
 def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
              variables: dict[str, object] | None = None, binary: Path | None = None,
-             timeout: float | None = None) -> Path:
+             timeout: float | None = None,
+             while_running: Callable[[], None] | None = None) -> Path:
     """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
 
     More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
     ``srun`` on a cluster; ``failcast.engine.launch.launch`` says what is added),
     one rank alone, even inside a Slurm job step.  ``variables`` become
-    ``-var NAME VALUE``.  A failing run raises EngineError naming the log and
-    why: the engine's first ERROR line, else the signal that killed it or its
-    last lines; so does a binary that cannot run or writes no log.
+    ``-var NAME VALUE``.  ``while_running`` is called every few seconds while
+    the engine runs, and once when it ends (a progress report).  A failing run
+    raises EngineError naming the log and why: the engine's first ERROR line,
+    else the signal that killed it or its last lines; so does a binary that
+    cannot run or writes no log.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
     _check_runnable(binary)
@@ -79,8 +85,7 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
         command += ["-var", name, str(value)]
     command, env = launch(command, ranks=ranks, launcher=launcher)
     try:
-        result = subprocess.run(command, cwd=deck.parent, env=env, capture_output=True,
-                                text=True, errors="replace", timeout=timeout)
+        result = _run_watched(command, deck.parent, env, timeout, while_running)
     except subprocess.TimeoutExpired as error:
         raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
     log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
@@ -92,6 +97,31 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
         raise EngineError(f"{binary} ran {deck} without writing its log {log}: "
                           "is it the project's LIGGGHTS? Run `failcast-engine build --force`")
     return log
+
+
+def _run_watched(command: list[str], folder: Path, env: dict, timeout: float | None,
+                 while_running: Callable[[], None] | None) -> subprocess.CompletedProcess:
+    """``subprocess.run`` with output captured, calling ``while_running`` as it waits."""
+    if while_running is None:
+        return subprocess.run(command, cwd=folder, env=env, capture_output=True, text=True,
+                              errors="replace", timeout=timeout)
+    deadline = None if timeout is None else time.monotonic() + timeout
+    with subprocess.Popen(command, cwd=folder, env=env, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True, errors="replace") as process:
+        while True:
+            wait = WATCH_INTERVAL if deadline is None else min(WATCH_INTERVAL,
+                                                               deadline - time.monotonic())
+            try:
+                stdout, stderr = process.communicate(timeout=max(wait, 0.0))
+                break
+            except subprocess.TimeoutExpired:
+                if deadline is not None and time.monotonic() >= deadline:
+                    process.kill()
+                    process.communicate()
+                    raise
+                while_running()
+        while_running()
+    return subprocess.CompletedProcess(command, process.returncode, stdout, stderr)
 
 
 def binary_from_record(record: Path | str) -> Path:
