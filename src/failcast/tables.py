@@ -18,7 +18,8 @@ MACRO = {
     "critical_strain": ("critical strain", "%", 100.0),
 }
 MICRO = {"E_b": ("E_b", "MPa", 1e-6), "nu_b": ("nu_b", "-", 1.0), "c_b": ("c_b", "MPa", 1e-6),
-         "tan_phi_b": ("tan phi_b", "-", 1.0)}
+         "tan_phi_b": ("tan phi_b", "-", 1.0),
+         "stiffness_ratio": ("stiffness ratio k_n/k_s", "-", 1.0)}
 
 
 def _span(values, scale: float, digits: int = 4) -> str:
