@@ -79,17 +79,18 @@ class Targets:
     def middle_of(cls, laboratory: dict, **tolerances) -> Targets:
         return cls(**{name: 0.5 * sum(laboratory[name]) for name in KNOBS}, **tolerances)
 
+    def miss(self, name: str, value: float) -> float | None:
+        """How far ``value`` of property ``name`` is from its target (absolute for
+        Poisson's ratio, relative otherwise), or None within tolerance."""
+        target = getattr(self, name)
+        if name == "poisson_ratio":
+            return value - target if abs(value - target) > self.poisson_tolerance else None
+        return value / target - 1 if abs(value / target - 1) > self.relative_tolerance else None
+
     def misses(self, summary: dict) -> dict[str, float]:
         """Property -> how far it is from its target, for those outside tolerance."""
-        missed = {}
-        for name in KNOBS:
-            target, value = getattr(self, name), summary[name]
-            if name == "poisson_ratio":
-                if abs(value - target) > self.poisson_tolerance:
-                    missed[name] = value - target
-            elif abs(value / target - 1) > self.relative_tolerance:
-                missed[name] = value / target - 1
-        return missed
+        missed = {name: self.miss(name, summary[name]) for name in KNOBS}
+        return {name: miss for name, miss in missed.items() if miss is not None}
 
 
 def _secant(history: list[tuple[float, float]], target: float) -> float | None:
@@ -114,7 +115,7 @@ def next_micro(micro: MicroParameters, history: dict[str, list[tuple[float, floa
         if knob == "stiffness_ratio":
             # held while Poisson's ratio is met: it moves E as well, and a secant through
             # two nearly equal ratios would only amplify the noise in Poisson's ratio
-            if abs(value - target) <= targets.poisson_tolerance:
+            if targets.miss(prop, value) is None:
                 guess = knob_value
             elif guess is None:
                 guess = knob_value * (FIRST_RATIO_FACTOR if value < target else 1 / FIRST_RATIO_FACTOR)
