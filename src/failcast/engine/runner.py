@@ -101,18 +101,18 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
 
 def _run_watched(command: list[str], folder: Path, env: dict, timeout: float | None,
                  while_running: Callable[[], None] | None) -> subprocess.CompletedProcess:
-    """``subprocess.run`` with output captured, calling ``while_running`` as it waits."""
-    if while_running is None:
-        return subprocess.run(command, cwd=folder, env=env, capture_output=True, text=True,
-                              errors="replace", timeout=timeout)
+    """Run ``command`` with its output captured, like ``subprocess.run``, calling
+    ``while_running`` every ``WATCH_INTERVAL`` seconds as it waits and once at the end."""
     deadline = None if timeout is None else time.monotonic() + timeout
     with subprocess.Popen(command, cwd=folder, env=env, stdout=subprocess.PIPE,
                           stderr=subprocess.PIPE, text=True, errors="replace") as process:
         while True:
-            wait = WATCH_INTERVAL if deadline is None else min(WATCH_INTERVAL,
-                                                               deadline - time.monotonic())
+            waits = [] if deadline is None else [max(deadline - time.monotonic(), 0.0)]
+            if while_running is not None:
+                waits.append(WATCH_INTERVAL)
+            wait = min(waits, default=None)
             try:
-                stdout, stderr = process.communicate(timeout=max(wait, 0.0))
+                stdout, stderr = process.communicate(timeout=wait)
                 break
             except subprocess.TimeoutExpired:
                 if deadline is not None and time.monotonic() >= deadline:
@@ -120,6 +120,7 @@ def _run_watched(command: list[str], folder: Path, env: dict, timeout: float | N
                     process.communicate()
                     raise
                 while_running()
+    if while_running is not None:
         while_running()
     return subprocess.CompletedProcess(command, process.returncode, stdout, stderr)
 
