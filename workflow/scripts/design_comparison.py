@@ -4,17 +4,15 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-import json
-from pathlib import Path
-
 import pandas as pd
 
 from failcast import tables
+from failcast.outputs import read_json
 from failcast.study import DESIGNS
 
 summaries = {design: [] for design in DESIGNS}
 for path in snakemake.input.summaries:
-    summary = json.loads(Path(path).read_text())
+    summary = read_json(path)
     summaries[summary["design"]].append(summary)
 tables.write_table(
     tables.design_comparison(

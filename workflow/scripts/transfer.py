@@ -4,15 +4,14 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd
-
 from failcast import comparisons, learning, tables
+from failcast.outputs import read_parquet
 
 settings = learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads)
 tables.write_table(
     comparisons.transfer(
-        pd.read_parquet(snakemake.input.training),
-        pd.read_parquet(snakemake.input.verification),
+        read_parquet(snakemake.input.training),
+        read_parquet(snakemake.input.verification),
         learning.load_models(snakemake.input.models),
         settings,
     ),
