@@ -19,6 +19,7 @@ include: "workflow/rules/learn.smk"
 include: "workflow/rules/outputs.smk"
 include: "workflow/rules/tradeoff.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/size_effect.smk"
 
 
 rule all:

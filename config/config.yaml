@@ -155,6 +155,9 @@ benchmark:
   runs_per_rock: [2, 4, 6, 8, 10]
   checkpoint_strides: [1, 2, 4]
 
+# `snakemake --cores 2 size_effect`: rock 1 at 1x, 1.5x, 2x and 3.75x its linear size
+# (not part of the study); section `size_effect` keeps the schema's defaults here.
+
 # `snakemake --cores 2 esys_validation`: one sample in failcast's LIGGGHTS and in
 # ESyS-Particle side by side (not part of the study; installs ESyS with apt-get).
 # Its settings, section `validation`, keep the schema's defaults here.

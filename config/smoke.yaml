@@ -46,3 +46,9 @@ benchmark:
   seeds: [1, 2]
   runs_per_rock: [2, 4]
   checkpoint_strides: [1, 2]
+
+# `snakemake --profile profiles/smoke size_effect`: two sizes, two packings of the smaller
+size_effect:
+  rock: rock1
+  sizes: [{scale: 1.0, seeds: 2}, {scale: 1.5, seeds: 1}]
+  ranks: 2

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from failcast.benchmarks import cost_per_particle_step, loop_segments
+from failcast.loop_timers import cost_per_particle_step, loop_segments
 
 LOG = """\
 Loop time of 4.27e-07 on 1 procs for 0 steps with 1000 atoms

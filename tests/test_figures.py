@@ -43,13 +43,13 @@ def test_stress_strain_figure(tmp_path, training):
         figures.stress_strain_figure({"r": rock1.drop(columns=["stress"])}, tmp_path / "x.png", "x")
 
 
-def test_engine_comparison_figure(tmp_path, training):
+def test_curves_figure(tmp_path, training):
     two = dict(list(training.groupby("run"))[:2])
-    path = figures.engine_comparison_figure(two, tmp_path / "engines.png", "one sample, two engines")
+    path = figures.curves_figure(two, tmp_path / "engines.png", "one sample, two engines")
     assert_single_png(path, tmp_path)
     with pytest.raises(ValueError, match="vy_std"):
-        figures.engine_comparison_figure({"e": next(iter(two.values())).drop(columns=["vy_std"])},
-                                         tmp_path / "x.png", "x")
+        figures.curves_figure({"e": next(iter(two.values())).drop(columns=["vy_std"])},
+                             tmp_path / "x.png", "x")
 
 
 def test_predicted_vs_actual_figure(tmp_path, models):

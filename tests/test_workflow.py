@@ -269,6 +269,28 @@ def test_the_report_holds_the_figures_with_captions(smoke):
     assert "Axial stress against axial strain" in html
 
 
+def test_the_size_effect_target_scales_the_cylinder_and_the_platen_speed(smoke):
+    made = snakemake(smoke, "size_effect", timeout=900)
+    assert made.returncode == 0, made.stderr[-3000:]
+    runs = pd.read_csv(smoke / "results/size_effect/runs.csv")
+    assert list(zip(runs.scale, runs.seed)) == [(1.0, 1), (1.0, 2), (1.5, 1)]
+    assert (runs.ranks == 2).all() and runs.youngs_modulus.gt(0).all() and runs.ucs.gt(0).all()
+    # the same grains in 1.5 x the linear size: about 1.5^3 = 3.4 x the particles
+    assert 2.5 < runs.particles.iloc[2] / runs.particles.iloc[:2].mean() < 4.5
+    summaries = {(scale, seed): json.loads(
+        (smoke / f"results/size_effect/runs/scale{scale}_seed{seed}/macro.json").read_text())
+        for scale, seed in (("1", 1), ("1.5", 1))}
+    small, large = summaries["1", 1], summaries["1.5", 1]
+    assert large["sample"]["height"] == pytest.approx(1.5 * small["sample"]["height"])
+    assert large["loading"]["platen_speed"] == pytest.approx(1.5 * small["loading"]["platen_speed"])
+    table = (smoke / "results/size_effect/table.md").read_text()
+    assert "From 1x to 1.5x the linear size: E changes by" in table
+    assert (smoke / "results/size_effect/figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # each run reports its progress in its rule's log, one line per checkpoint
+    log = (smoke / "logs/size_effect/run_scale1.5_seed1.log").read_text()
+    assert re.search(r"scale1.5_seed1: step \d+, strain .* bonds broken", log)
+
+
 def test_the_tradeoff_target_writes_its_table_plot_and_recommendation(smoke):
     made = snakemake(smoke, "tradeoff", timeout=900)
     assert made.returncode == 0, made.stderr[-3000:]

@@ -24,6 +24,10 @@ engine's guard or the run's sanity check.
 
 ``failcast-bench packing`` packs the config's rocks with the project's packer
 and with GenGeo and tabulates them side by side (``failcast.packing_bench``).
+
+``failcast-bench scaling`` packs one rock at about 1k, 5k, 20k and 80k
+particles and reports the cost per particle-step and the memory per particle
+on 1 and 2 MPI ranks, and the parallel efficiency (``failcast.scaling``).
 """
 
 from __future__ import annotations
@@ -31,21 +35,20 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import re
 import sys
 from pathlib import Path
 
 from failcast import config as configuration
 from failcast import engine
 from failcast.atomic import write_text
+from failcast.loop_timers import cost_per_particle_step, loop_segments
 from failcast.macro import MacroError
 from failcast.packers import PACKERS
 from failcast.packing_bench import packing_benchmark
 from failcast.parameters import Loading, MicroParameters, Sample
 from failcast.sanity import UnphysicalRun
+from failcast.scaling import STEPS, TARGET_PARTICLES, scaling_benchmark
 from failcast.simulation import run_compression
-
-LOOP_LINE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 # rock 2's geometry with slightly smaller grains: about 5000 particles
 DENSE_CYLINDER = Sample(radius=5e-3, height=20e-3, r_min=0.235e-3, r_max=0.47e-3,
@@ -74,25 +77,6 @@ STRESS_CASES = [
     ("nu_b 0", {"nu_b": 0.0}, {}),
     ("nu_b 0.49", {"nu_b": 0.49}, {}),
 ]
-
-
-def loop_segments(log: Path) -> list[dict]:
-    """Each timed run segment of a log: its wall time, steps, atoms and last step."""
-    segments, step = [], 0
-    for match in LOOP_LINE.finditer(log.read_bytes().decode(errors="replace")):
-        seconds, procs, steps, atoms = match.groups()
-        step += int(steps)
-        if int(steps):
-            segments.append({"seconds": float(seconds), "ranks": int(procs), "steps": int(steps),
-                             "atoms": int(atoms), "end_step": step})
-    return segments
-
-
-def cost_per_particle_step(segments: list[dict]) -> float:
-    """Microseconds of one core per particle and step, over the given segments."""
-    core_seconds = sum(s["seconds"] * s["ranks"] for s in segments)
-    particle_steps = sum(s["steps"] * s["atoms"] for s in segments)
-    return 1e6 * core_seconds / particle_steps
 
 
 # a time step well inside the stable range, a neighbor rebuild on the step
@@ -205,7 +189,7 @@ def stability_benchmark(folder: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
-    parser.add_argument("benchmark", choices=["engine", "window", "stability", "packing"])
+    parser.add_argument("benchmark", choices=["engine", "window", "stability", "packing", "scaling"])
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
@@ -213,11 +197,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--config", type=Path, default=configuration.DEFAULT_CONFIG,
                         help="packing: the config whose rocks, seed and GenGeo settings are used")
     parser.add_argument("--rock", action="append", default=None,
-                        help="packing: only this rock (repeatable; default all)")
+                        help="packing: only this rock (repeatable; default all); "
+                             "scaling: the rock (default the config's size_effect.rock)")
     parser.add_argument("--seed", type=int, default=None,
                         help="packing: the packing seed (default the config's sample.seed)")
     parser.add_argument("--packer", action="append", choices=PACKERS, default=None,
-                        help="packing: only this packer (repeatable; default all, failcast first)")
+                        help="packing: only this packer (repeatable; default all, failcast first); "
+                             "scaling: the packer (default the config's sample.packer)")
+    parser.add_argument("--calibration", type=Path, default=None,
+                        help="scaling: a calibration report whose micro-parameters to use "
+                             "(default the config's)")
+    parser.add_argument("--steps", type=int, default=STEPS,
+                        help=f"scaling: steps per run (default {STEPS})")
+    parser.add_argument("--particles", type=int, action="append", default=None,
+                        help="scaling: a particle count to aim at (repeatable; default "
+                             f"{', '.join(map(str, TARGET_PARTICLES))})")
     args = parser.parse_args(argv)
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":
@@ -226,12 +220,17 @@ def main(argv: list[str] | None = None) -> int:
         report = window_benchmark(args.folder)
     elif args.benchmark == "stability":
         report = stability_benchmark(args.folder)
+    elif args.benchmark == "scaling":
+        config = configuration.load(args.config)
+        report = scaling_benchmark(args.folder, config, (args.rock or [config["size_effect"]["rock"]])[0],
+                                   args.calibration, tuple(args.particles or TARGET_PARTICLES),
+                                   steps=args.steps, packer=(args.packer or [None])[0])
     else:
         report = packing_benchmark(args.folder, configuration.load(args.config), args.seed,
                                    args.rock, tuple(args.packer or PACKERS))
     text = json.dumps(report, indent=2) + "\n"
     write_text(args.folder / "report.json", text)
-    sys.stdout.write(report["markdown"] + "\n" if args.benchmark == "packing" else text)
+    sys.stdout.write(report["markdown"] + "\n" if "markdown" in report else text)
     return 0
 
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from failcast import study, tradeoff
+from failcast import size_effect, study, tradeoff
 from failcast.calibration import KNOBS
 from failcast.parameters import Loading
 from failcast.schema import schema
@@ -205,12 +205,17 @@ def folds_fit_the_runs(config: dict) -> list[str]:
             f"{learning['test_fraction']!r} held out)"]
 
 
+def _unknown_rock(section: str, config: dict) -> list[str]:
+    """The message for a section's ``rock`` that names no rock of the config, if it does not."""
+    rock = config[section]["rock"]
+    if rock in config["rocks"]:
+        return []
+    return [f"{section}.rock: {rock!r} is no rock of the config; known: {', '.join(config['rocks'])}"]
+
+
 def benchmark_names_are_known(config: dict) -> list[str]:
     benchmark = config["benchmark"]
-    problems = []
-    if benchmark["rock"] not in config["rocks"]:
-        problems.append(f"benchmark.rock: {benchmark['rock']!r} is no rock of the config; "
-                        f"known: {', '.join(config['rocks'])}")
+    problems = _unknown_rock("benchmark", config)
     loading_keys = [f.name for f in dataclasses.fields(Loading) if f.name != "particle_dumps"]
     problems += [f"benchmark.reference.{key}: unknown loading key; known: {', '.join(loading_keys)}"
                  for key in benchmark["reference"] if key not in loading_keys]
@@ -222,10 +227,10 @@ def benchmark_names_are_known(config: dict) -> list[str]:
 
 def validation_rock_is_known(config: dict) -> list[str]:
     validation = config["validation"]
-    rock = config["rocks"].get(validation["rock"])
-    if rock is None:
-        return [f"validation.rock: {validation['rock']!r} is no rock of the config; "
-                f"known: {', '.join(config['rocks'])}"]
+    unknown = _unknown_rock("validation", config)
+    if unknown:
+        return unknown
+    rock = config["rocks"][validation["rock"]]
     if validation["paper_micro"]:
         return []
     return [f"validation.paper_micro: false (calibrated micro-parameters) needs "
@@ -233,7 +238,17 @@ def validation_rock_is_known(config: dict) -> list[str]:
             for name in missing_laboratory_ranges(rock)]
 
 
+def size_effect_sizes_are_distinct(config: dict) -> list[str]:
+    """Two sizes of one scale would write the same runs."""
+    scales = [size_effect.scale_label(size["scale"]) for size in config["size_effect"]["sizes"]]
+    repeated = sorted({scale for scale in scales if scales.count(scale) > 1})
+    problems = _unknown_rock("size_effect", config)
+    if repeated:
+        problems.append(f"size_effect.sizes: scale(s) {', '.join(repeated)} given more than once")
+    return problems
+
+
 CHECKS = [laboratory_ranges_for_calibration, design_spreads_are_known,
           changed_micro_parameters_stay_valid, paper_numbers_are_unique, particles_fit_the_cylinder,
           time_steps_pass_the_guard, folds_fit_the_runs, benchmark_names_are_known,
-          validation_rock_is_known]
+          validation_rock_is_known, size_effect_sizes_are_distinct]

@@ -438,7 +438,7 @@ def validation_target(outputs: dict[str, str], *, engine_record: str, calibratio
              f"({particles} particles, seed {validation['seed']}, {micro_source})")
     write_table(comparison_table(runs[0], runs[1], runs[2:]), Path(outputs["table"]),
                 Path(outputs["csv"]), title)
-    figures.engine_comparison_figure({run.label: run.checkpoints for run in runs},
+    figures.curves_figure({run.label: run.checkpoints for run in runs},
                                      outputs["figure"], title)
     write_checkpoints(runs, Path(outputs["checkpoints"]))
     summary = {"rock": rock_id, "micro_source": micro_source,

@@ -5,8 +5,8 @@ absent, old or complete (temporary file in the same folder, then
 ``os.replace``) and returns the path.
 
 - ``stress_strain_figure``: stress-strain curves of one rock (paper Figs. 2, 4, 6, 8);
-- ``engine_comparison_figure``: one sample in several engines, stress and features
-  against strain (the ESyS-Particle validation);
+- ``curves_figure``: several runs' stress and features against strain (one sample
+  in several engines for the ESyS-Particle validation; one rock at several sizes);
 - ``moving_window_figure``: the moving time window drawn from a real run (Fig. 9);
 - ``predicted_vs_actual_figure``: test-set predictions per target and protocol (Fig. 10);
 - ``shap_figure``: mean |SHAP| bars and beeswarms per target (Fig. 11);
@@ -95,25 +95,25 @@ def stress_strain_figure(checkpoints_by_run: Mapping[str, pd.DataFrame], path, t
     return _save(figure, path)
 
 
-def engine_comparison_figure(checkpoints_by_engine: Mapping[str, pd.DataFrame], path,
-                             title: str) -> Path:
-    """One sample in several engines: stress (MPa) and each of the seven
-    features against axial strain (%), every engine in every panel."""
-    if not checkpoints_by_engine:
+def curves_figure(checkpoints_by_run: Mapping[str, pd.DataFrame], path, title: str,
+                  velocity_unit: str = "m/s") -> Path:
+    """Stress (MPa) and each of the seven features against axial strain (%),
+    every run in every panel; ``velocity_unit`` labels the velocity features."""
+    if not checkpoints_by_run:
         raise ValueError("no run to draw")
     panels = {"stress": ("axial stress (MPa)", 1e-6),
-              **{feature: (_feature_axis(feature), 1.0) for feature in FEATURES}}
+              **{feature: (_feature_axis(feature, velocity_unit), 1.0) for feature in FEATURES}}
     figure = _figure(15.0, 7.0)
     axes = figure.subplots(2, 4).ravel()
-    for colour, (engine, checkpoints) in zip(_colours(len(checkpoints_by_engine)),
-                                             checkpoints_by_engine.items()):
+    for colour, (run, checkpoints) in zip(_colours(len(checkpoints_by_run)),
+                                          checkpoints_by_run.items()):
         missing = [c for c in ("strain", *panels) if c not in checkpoints.columns]
         if missing:
-            raise ValueError(f"{engine}: missing column(s) {', '.join(missing)}")
+            raise ValueError(f"{run}: missing column(s) {', '.join(missing)}")
         strain = checkpoints["strain"].to_numpy(dtype=float) * 100.0
         for ax, (column, (_, scale)) in zip(axes, panels.items()):
             ax.plot(strain, checkpoints[column].to_numpy(dtype=float) * scale, color=colour,
-                    lw=1.0, label=engine)
+                    lw=1.0, label=run)
     for ax, (label, _) in zip(axes, panels.values()):
         ax.set_xlabel("axial strain (%)")
         ax.set_ylabel(label)
@@ -124,9 +124,12 @@ def engine_comparison_figure(checkpoints_by_engine: Mapping[str, pd.DataFrame], 
     return _save(figure, path)
 
 
-def _feature_axis(feature: str) -> str:
-    """A feature's axis label with its unit: velocities in m/s, the broken-bond ratio without."""
-    return "broken-bond ratio (-)" if axis_role(feature) == "-" else f"{_with_axis(feature)} (m/s)"
+def _feature_axis(feature: str, velocity_unit: str) -> str:
+    """A feature's axis label with its unit: velocities in ``velocity_unit``, the
+    broken-bond ratio without."""
+    if axis_role(feature) == "-":
+        return "broken-bond ratio (-)"
+    return f"{_with_axis(feature)} ({velocity_unit})"
 
 
 def _colours(n: int):

@@ -1,7 +1,7 @@
 # Shared by the rules: the validated config, the plan of runs, every input
 # function and every list of outputs more than one rule takes.
 from failcast import config as configuration
-from failcast import engine, study, tradeoff
+from failcast import engine, size_effect, study, tradeoff
 from failcast.calibration import KNOBS
 from failcast.quantities import FEATURE_SETS, PROTOCOLS, TARGETS
 
@@ -16,6 +16,8 @@ RUN_IDS = sorted({run for plan in RUNS.values() for run in plan})
 SPLITS = ["training", "verification"]
 BENCHMARK = config["benchmark"]
 VALIDATION = config["validation"]
+SIZE_EFFECT = config["size_effect"]
+SIZE_EFFECT_RUNS = size_effect.planned_runs(SIZE_EFFECT)
 SWEEP_POINTS = tradeoff.sweep_points(BENCHMARK, config["loading"]["platen_speed"])
 
 
@@ -29,6 +31,7 @@ wildcard_constraints:
     features="|".join(FEATURE_SETS),
     point="|".join(SWEEP_POINTS),
     seed=r"\d+",
+    scale=r"\d+(\.\d+)?",
 
 
 # ---- samples and runs of the study
@@ -303,3 +306,22 @@ def validation_inputs(wildcards):
 
 def validation_settings():
     return configuration.normalised(VALIDATION)
+
+
+# ---- the size-effect target (failcast.size_effect)
+
+
+def size_effect_geometry(wildcards):
+    geometry = config["rocks"][SIZE_EFFECT["rock"]]["geometry"]
+    return configuration.normalised(size_effect.scaled_geometry(geometry, float(wildcards.scale)))
+
+
+def size_effect_run_inputs(wildcards):
+    return {
+        **engine_and_calibration(SIZE_EFFECT["rock"]),
+        "sample": rules.size_effect_pack.output.data.format(**wildcards),
+    }
+
+
+def size_effect_outputs(pattern):
+    return [pattern.format(scale=scale, seed=seed) for scale, seed in SIZE_EFFECT_RUNS]

@@ -247,3 +247,23 @@ properties:
       esys_viscosity: {type: number, minimum: 0, default: 0.0, description: "ESyS global viscous damping (LinDampingPrms and RotDampingPrms viscosity, 1/s); 0 leaves them out"}
       study_settings_run: {type: boolean, default: true, description: "also run LIGGGHTS at the study's own loading settings (its bond damping, contact dashpot, contact delay) on the same sample, to show what they change against the run made as ESyS runs"}
       timeout: {type: number, exclusiveMinimum: 0, default: 14400, description: "time limit of the ESyS run (s)"}
+  size_effect:
+    description: "`snakemake size_effect`: one rock at several linear sizes (radius and height times the scale, the grains kept) at the study's strain rate, to test the paper's size-independence claim (its reference [18]: 5 mm x 20 mm behaves like 18.75 mm x 75 mm); not part of the study (failcast.size_effect)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rock: {type: string, default: rock1, description: "the rock whose geometry and (calibrated) micro-parameters are scaled"}
+      sizes:
+        description: "the linear scales and how many packing seeds (1 to seeds) each runs: a size's seed spread is what a change between sizes is measured against"
+        type: array
+        minItems: 1
+        default: [{scale: 1.0, seeds: 3}, {scale: 1.5, seeds: 3}, {scale: 2.0, seeds: 3}, {scale: 3.75, seeds: 1}]
+        items:
+          type: object
+          additionalProperties: false
+          required: [scale, seeds]
+          properties:
+            scale: {type: number, exclusiveMinimum: 0}
+            seeds: {type: integer, minimum: 1}
+      ranks: {type: integer, minimum: 1, default: 2, description: "MPI ranks of each run (the rule's threads)"}
