@@ -6,7 +6,10 @@ packing at 1x: counts grow with the cube of the scale).  Each sample is
 compressed for a fixed number of steps at the study's loading settings on 1
 and on 2 MPI ranks, before any bond breaks, so every size does the same kind
 of work; the cost after the peak depends on how a sample breaks (see
-``failcast-bench engine``).  Per size and rank count the table gives:
+``failcast-bench engine``).
+
+Each run reports its checkpoints on standard error as it goes.  Per size and
+rank count the table gives:
 
 - the cost per particle-step from LIGGGHTS' own loop timers (wall time, and
   wall time times ranks: core time), the first checkpoint interval left out
@@ -34,6 +37,7 @@ from failcast.atomic import write_text
 from failcast.calibration import rock_micro
 from failcast.loop_timers import cost_per_particle_step, loop_segments
 from failcast.parameters import run_parameters
+from failcast.progress import CheckpointProgress
 from failcast.simulation import pack_sample, render_compression_deck, sample_statistics
 from failcast.size_effect import scale_label, scaled_geometry
 
@@ -109,8 +113,10 @@ def timed_steps(folder: Path, data_file: Path, sample, micro, loading, ranks: in
     (folder / "sample.data").write_bytes(data_file.read_bytes())
     deck = render_compression_deck(folder, sample, stats, micro, loading)
     started = time.perf_counter()
+    progress = CheckpointProgress(folder / "checkpoints.txt", loading,
+                                  f"{stats['particles']} particles, {ranks} rank(s)")
     with PeakMemory(binary, folder) as memory:
-        log = engine.run_deck(deck, ranks=ranks, binary=binary)
+        log = engine.run_deck(deck, ranks=ranks, binary=binary, while_running=progress)
     wall = time.perf_counter() - started
     if len(memory.peaks) != ranks:
         raise engine.EngineError(f"memory of {len(memory.peaks)} engine process(es) sampled, "
