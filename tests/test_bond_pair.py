@@ -436,10 +436,43 @@ def test_a_broken_pair_meets_by_contact_after_the_contact_delay(tmp_path, ligggh
     frames, thermo = deck.run(tmp_path)
     assert thermo["bb[1]"].iloc[-1] == 1  # broke in the run's set-up, at step 0
     push_on_two = [frames[step].loc[2, "fx"] for step in range(1, 9)]
-    # no interaction until the neighbor rebuild contact_delay steps later,
-    # then the contact's repulsion (sphere 2 sits on the +x side)
+    # no interaction until contact_delay steps later, then the contact's
+    # repulsion (sphere 2 sits on the +x side)
     assert push_on_two[:contact_delay - 1] == [0.0] * (contact_delay - 1)
     assert all(force > 0.0 for force in push_on_two[contact_delay - 1:])
+
+
+def neighbor_builds_of_last_run(log):
+    """The "Neighbor list builds" count LIGGGHTS prints after the log's last run."""
+    counts = [int(line.split("=")[1]) for line in log.read_text().splitlines()
+              if line.startswith("Neighbor list builds")]
+    return counts[-1]
+
+
+def test_an_overlapping_pair_feels_its_bond_then_the_contact_without_a_rebuild(tmp_path, liggghts):
+    """Bonded while overlapping and twisted until the bond breaks, at rest
+    otherwise: while intact only the bond acts (no stretch, so no force along
+    the axis, only the twisting moment); from the step after the break the
+    linear contact's k_n * overlap pushes the spheres apart, with no
+    neighbor rebuild in the whole run (the pair is already listed)."""
+    overlap = 2.0e-6
+    bond = Bond(cohesion=2.0e6, tan_phi=1.0, gap=-overlap)
+    deck = PairDeck(bond)
+    critical_angle = bond.cohesion * bond.J / bond.R / bond.k_t
+    per_step = critical_angle / 4.5  # the criterion is crossed inside step 5
+    deck.loading = [f"set atom 2 omegax {per_step / deck.dt!r}", "run 10"]
+    frames, thermo = deck.run(tmp_path)
+    broken_at = first_broken_step(thermo)
+    assert broken_at == 5
+    intact = [frames[step].loc[2] for step in range(1, broken_at + 1)]
+    assert all(frame["fx"] == 0.0 for frame in intact)
+    assert all(frame["tqx"] < 0.0 for frame in intact[:-1])  # the twisting moment resists
+    k_n = math.pi * bond.E * (bond.r1 + bond.r2) / 4  # ESyS-Particle's linear contact
+    # the spin is along the normal: no slip at the contact point, no damping at rest
+    for step in range(broken_at + 1, 11):
+        assert frames[step].loc[2, "fx"] == pytest.approx(k_n * overlap, rel=1e-6)
+        assert (frames[step].loc[2, ["fy", "fz", "tqx", "tqy", "tqz"]].to_numpy() == 0.0).all()
+    assert neighbor_builds_of_last_run(tmp_path / "in.pair.log") == 0
 
 
 def test_contact_delay_below_one_step_is_refused(tmp_path, liggghts):

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <algorithm>
 #include <vector>
 #include "bond_gran_brittle.h"
 #include "bond_gran_history.h"
@@ -18,6 +19,8 @@
 #include "math_extra.h"
 #include "memory.h"
 #include "modify.h"
+#include "neigh_list.h"
+#include "neigh_request.h"
 #include "neighbor.h"
 #include "update.h"
 
@@ -233,9 +236,10 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   contact_delay = 1;
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
-  history_fix = NULL;
   store_changed = false;
   terms_build = -1;
+  join_step = -1;
+  unjoined_build = -1;
   // the neighbor's bond list then carries a store row per entry, gathered
   // from the listing atom's copy at every build
   n_granhistory(NHISTORY);
@@ -376,8 +380,11 @@ void BondGranBrittle::init_style()
 {
   if (atom->bond_hist == NULL || !atom->radius_flag || !atom->omega_flag || !atom->rmass_flag)
     error->all(FLERR,"Bond style gran/brittle requires atom style hybrid granular bond/gran");
-  if (force->newton_bond)
-    error->all(FLERR,"Bond style gran/brittle requires newton_bond off (use 'newton off')");
+  // newton off also for pairs: only the granular lists of newton off keep
+  // bonded pairs apart from the contact candidates
+  if (force->newton_bond || force->newton_pair)
+    error->all(FLERR,"Bond style gran/brittle requires newton off for pairs and bonds "
+               "(use 'newton off')");
   if (!comm->ghost_velocity)
     error->all(FLERR,"Bond style gran/brittle requires ghost velocities "
                "('communicate single vel yes')");
@@ -391,9 +398,9 @@ void BondGranBrittle::init_style()
     fixarg[2] = (char *) "bond/gran/history";
     modify->add_fix(3,fixarg);
   }
-  history_fix = modify->fix[modify->find_fix(HISTORY_FIX_ID)];
   check_pending = true;
   terms_build = -1;
+  unjoined_build = -1;
 }
 
 /* ----------------------------------------------------------------------
@@ -592,8 +599,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
     terms_build = neighbor->ncalls;
   }
   if (nbondlist > 0) store_changed = true;
+  // a neighbor build has put every broken pair among the contact candidates
+  if (unjoined_build != neighbor->ncalls) {
+    unjoined.clear();
+    unjoined_build = neighbor->ncalls;
+  }
 
-  int nbroken_local = 0;
+  bool broke_here = false;
 
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
@@ -624,8 +636,9 @@ void BondGranBrittle::compute(int eflag, int vflag)
     elastic_forces(hist,motion,k,dt,bending_factor,elastic);
     if (breaks(elastic,k,cohesion[type],tan_friction[type])) {
       break_bond(hist);
-      // count each bond once: a bond across processors is listed on both
-      if (i2 < nlocal || i1 == a) nbroken_local++;
+      unjoined.push_back(a);
+      unjoined.push_back(b);
+      broke_here = true;
       continue;
     }
     BondLoads damping;
@@ -635,13 +648,66 @@ void BondGranBrittle::compute(int eflag, int vflag)
     if (evflag) tally_energy_and_virial(a,b,type,motion.length,motion.axis,hist,force_b);
   }
 
-  // a broken pair joins the contact model at a neighbor build at most
-  // contact_delay steps later; breaks meanwhile wait for the same build
-  int nbroken_step = nbroken_local;
-  if (comm->nprocs > 1)
-    MPI_Allreduce(&nbroken_local,&nbroken_step,1,MPI_INT,MPI_SUM,world);
-  if (nbroken_step > 0 && history_fix->next_reneighbor <= update->ntimestep)
-    history_fix->next_reneighbor = update->ntimestep + contact_delay;
+  // broken pairs join the contact model contact_delay steps after the first
+  // break since the last join (a neighbor build joins them earlier).  With a
+  // delay of one step every pair joins at the next step, wherever it broke;
+  // a longer delay starts at the first break on any processor, so that the
+  // result does not depend on how the sample is split.
+  bool broke_anywhere = broke_here;
+  if (contact_delay > 1 && comm->nprocs > 1) {
+    int here = broke_here, anywhere = 0;
+    MPI_Allreduce(&here,&anywhere,1,MPI_INT,MPI_MAX,world);
+    broke_anywhere = anywhere;
+  }
+  if (broke_anywhere && join_step < update->ntimestep)
+    join_step = update->ntimestep + contact_delay - 1;
+  if (join_step == update->ntimestep) {
+    for (size_t k = 0; k < unjoined.size(); k += 2) join_contact(unjoined[k],unjoined[k+1]);
+    unjoined.clear();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   let the pair of a broken bond (local or ghost atoms a and b) touch from the
+   next pair evaluation on: in every granular list built at each neighbor
+   build, move it from the listing atom's bonded pairs among its contact
+   candidates, with empty contact history (see bond_gran_history.h).  A pair
+   not listed was out of the lists' reach at the build and cannot touch
+   before the next one.
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::join_contact(int a, int b) const
+{
+  const int nlocal = atom->nlocal;
+  const int *tag = atom->tag;
+  // the lists of this run, made from the requests Neighbor::init keeps as old_requests
+  for (int m = 0; m < neighbor->nlist; m++) {
+    const NeighRequest *request = neighbor->old_requests[m];
+    if (!request->gran || request->skip || request->copy || request->occasional) continue;
+    NeighList *list = neighbor->lists[m];
+    if (a < nlocal) join_in_list(list,a,tag[b]);
+    if (b < nlocal) join_in_list(list,b,tag[a]);
+  }
+}
+
+void BondGranBrittle::join_in_list(NeighList *list, int i, int partner_tag) const
+{
+  int *neighbors = list->firstneigh[i];
+  int &ncandidates = list->numneigh[i];
+  const NeighList *history = list->listgranhistory;
+  int *touch = history ? history->firstneigh[i] : NULL;
+  double *values = history ? history->firstdouble[i] : NULL;
+  const int dnum = history ? history->dnum : 0;
+  // every image of the partner (several across a periodic boundary)
+  for (int jj = ncandidates; neighbors[jj] != END_OF_BONDED; jj++) {
+    if (atom->tag[neighbors[jj]] != partner_tag) continue;
+    const int first = ncandidates++;
+    std::swap(neighbors[jj],neighbors[first]);
+    if (touch) {
+      std::swap(touch[jj],touch[first]);
+      std::swap_ranges(&values[jj*dnum],&values[(jj+1)*dnum],&values[first*dnum]);
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -22,7 +22,9 @@
    (bending_factor 0.5).  Damping B is a fraction of critical damping of
    each mode of the pair's relative motion.  See doc/bond_gran.txt.
 
-   Needs newton_bond off (every bond listed by both atoms) and ghost
+   Needs newton off (every bond listed by both atoms; the granular
+   neighbor lists of newton off keep bonded pairs apart, so that a broken
+   pair joins the contact model without a rebuild) and ghost
    velocities (communicate single vel yes).  While a run goes on the
    histories live in a store with one row per bond-list entry (LIGGGHTS'
    neighbor->bondhistlist, gathered from the atoms at every bond-list
@@ -80,11 +82,15 @@ class BondGranBrittle : public Bond {
   int lever_arm;           // where the shear force acts (LeverArm)
   double bending_factor;   // applied bending moment / (k_b * angle)
   double dt_safety;        // largest allowed dt / critical dt
-  int contact_delay;       // steps from a break to the neighbor rebuild
+  int contact_delay;       // steps from a break to its pair's first contact
   double dt_critical;      // of the current bond network, set each run
   bool check_pending;      // compute the critical step at the next evaluation
-  class Fix *history_fix;  // writes the store back; forces a rebuild after a break
   bool store_changed;      // the force loop changed the store since the last write-back
+  bigint join_step;        // step at whose end the broken pairs join the contact model
+  // broken pairs (a, b, a, b, ...) that have not joined yet, as atom indices
+  // of the neighbor build unjoined_build
+  std::vector<int> unjoined;
+  bigint unjoined_build;
 
   // constant terms of each entry of the neighbor's bond list, valid while
   // that list is (terms_build: neighbor build they belong to, -1 = none)
@@ -99,6 +105,8 @@ class BondGranBrittle : public Bond {
   void check_time_step();
   int partner_slot(int i, int partner_tag) const;
   void break_bond(double *hist) const;
+  void join_contact(int a, int b) const;
+  void join_in_list(class NeighList *list, int i, int partner_tag) const;
   void tally_energy_and_virial(int a, int b, int type, double length, const double *axis,
                                const double *hist, const double *force_b);
 };
@@ -117,7 +125,7 @@ E: Restart file holds bond style gran/brittle settings of an older BONDGRAN
 Files written before the per-bond history store cannot be read: rerun from
 the data file.
 
-E: Bond style gran/brittle requires newton_bond off (use 'newton off')
+E: Bond style gran/brittle requires newton off for pairs and bonds (use 'newton off')
 
 E: Bond style gran/brittle requires ghost velocities ('communicate single vel yes')
 

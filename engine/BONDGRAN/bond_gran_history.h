@@ -3,14 +3,15 @@
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 
    Per-bond history layout shared by atom style bond/gran, bond style
-   gran/brittle and compute bond/broken, and the test the granular neighbor
-   lists use to leave intactly bonded pairs out of the contact model.
+   gran/brittle and compute bond/broken, and the layout of the granular
+   neighbor lists that keeps intactly bonded pairs out of the contact model.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_BOND_GRAN_HISTORY_H
 #define LMP_BOND_GRAN_HISTORY_H
 
 #include <stdio.h>
+#include <vector>
 #include "atom.h"
 #include "error.h"
 
@@ -76,6 +77,48 @@ inline bool bondgran_intact_bond(Atom *atom, int i, int j)
     if (partners[m] == partner) return !BondGran::is_broken(history[i][m]);
   return false;
 }
+
+/* The granular neighbor lists (neigh_gran.cpp) keep an atom's pairs in reach
+   that an intact bond joins after its contact candidates: numneigh counts
+   the candidates only, so the pair style and every other reader of the list
+   see none of the bonded pairs; they follow, with empty contact history, up
+   to an END_OF_BONDED mark.  When a bond breaks, the bond style moves its
+   pair among the candidates (BondGranBrittle::join_contact): the pair can
+   touch from the next step on without a neighbor rebuild. */
+const int END_OF_BONDED = -1;
+
+class BondGranBondedTail {
+ public:
+  /* True, and j kept for i's tail, when local atom i holds an intact bond to j. */
+  bool hold(Atom *atom, int i, int j)
+  {
+    if (!bondgran_intact_bond(atom,i,j)) return false;
+    held.push_back(j);
+    return true;
+  }
+
+  /* Write the kept partners after the n candidates of i, then the end mark;
+     n and n_history grow by what was written to the neighbor page and to
+     the contact-history pages (touch and history may be NULL: no history). */
+  void append(int *neighbors, int &n, int *touch, double *history, int &n_history, int dnum)
+  {
+    for (size_t k = 0; k < held.size(); k++) {
+      neighbors[n] = held[k];
+      if (touch) {
+        touch[n] = 0;
+        for (int d = 0; d < dnum; d++) history[n_history++] = 0.0;
+      }
+      n++;
+    }
+    neighbors[n] = END_OF_BONDED;
+    if (touch) touch[n] = 0;  // the touch page stays aligned with the neighbor page
+    n++;
+    held.clear();
+  }
+
+ private:
+  std::vector<int> held;
+};
 
 }  // namespace LAMMPS_NS
 

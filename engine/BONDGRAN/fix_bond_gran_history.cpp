@@ -13,8 +13,6 @@ using namespace FixConst;
 FixBondGranHistory::FixBondGranHistory(LAMMPS *lmp, int narg, char **arg) :
   Fix(lmp, narg, arg)
 {
-  force_reneighbor = 1;
-  next_reneighbor = -1;
 }
 
 int FixBondGranHistory::setmask()

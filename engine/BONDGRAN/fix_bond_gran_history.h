@@ -9,8 +9,7 @@
    on re-neighboring steps, after pre_exchange) and at the end of every run,
    so every command that moves, writes or reads atoms in between sees
    current histories.  (Restart files written during a run get current
-   copies through the atom style.)  It also asks for the neighbor rebuild
-   that lets a broken pair touch, contact_delay steps after the break.
+   copies through the atom style.)
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS

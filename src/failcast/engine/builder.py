@@ -97,21 +97,30 @@ SOURCE_PATCHES = [
         "bond_partial grew the 4-column bond list with 3 columns (a buffer overrun)",
     ),
     # BONDGRAN: particles joined by an intact bond interact through the bond
-    # only.  The bond lookup comes after the distance test, so that it is
-    # made for the few pairs in reach, not every pair of the stencil.
+    # only.  The lists with contact history (the ones newton off builds) put
+    # such pairs after each atom's contact candidates, beyond numneigh, so
+    # that a break lets its pair touch without a rebuild (bond_gran_history.h).
+    # The bond lookup comes after the distance test, so that it is made for
+    # the few pairs in reach, not every pair of the stencil.
     SourcePatch(
         "src/neigh_gran.cpp",
         "if (rsq <= cutsq) {",
-        "if (rsq <= cutsq && !bondgran_intact_bond(atom,i,j)) {",
-        "leave intactly bonded pairs out of the contact lists (lists with contact history)",
+        "if (rsq <= cutsq && !bondgran_tail.hold(atom,i,j)) {",
+        "keep intactly bonded pairs apart from the contact candidates",
         count=3,
     ),
     SourcePatch(
         "src/neigh_gran.cpp",
-        "if (rsq <= cutsq) neighptr[n++] = j;",
-        "if (rsq <= cutsq && !bondgran_intact_bond(atom,i,j)) neighptr[n++] = j;",
-        "leave intactly bonded pairs out of the contact lists (lists without history)",
-        count=5,
+        "    numneigh[i] = n;\n    ipage->vgot(n);\n    if (ipage->status())\n"
+        "      error->one(FLERR,\"Neighbor list overflow, boost neigh_modify one\");\n"
+        "    if (fix_history",
+        "    numneigh[i] = n;\n"
+        "    bondgran_tail.append(neighptr,n,contact_flag_ptr,contact_hist_ptr,nn,dnum);\n"
+        "    ipage->vgot(n);\n    if (ipage->status())\n"
+        "      error->one(FLERR,\"Neighbor list overflow, boost neigh_modify one\");\n"
+        "    if (fix_history",
+        "the intactly bonded pairs follow the contact candidates, beyond numneigh",
+        count=3,
     ),
     SourcePatch(
         "src/irregular.cpp",
@@ -122,8 +131,9 @@ SOURCE_PATCHES = [
     SourcePatch(
         "src/neigh_gran.cpp",
         '#include "neighbor.h"',
-        '#include "neighbor.h"\n#include "bond_gran_history.h"',
-        "declares bondgran_intact_bond",
+        '#include "neighbor.h"\n#include "bond_gran_history.h"\n'
+        'static LAMMPS_NS::BondGranBondedTail bondgran_tail;',
+        "the bonded pairs of the atom whose neighbors are being listed",
     ),
 ]
 
