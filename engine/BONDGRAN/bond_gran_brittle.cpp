@@ -3,6 +3,7 @@
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 ------------------------------------------------------------------------- */
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,21 +40,65 @@ struct BondGranBrittle::BondSprings {
 };
 
 /* What the force loop needs of one bond that does not change while the bond
-   lives: its springs, dashpots, lever arms and strength factors.  Worked out
-   once per bond-list entry (see bond_terms) instead of at every step. */
+   lives: its springs, dashpots, lever arms and strength.  Worked out once
+   per bond-list entry (see bond_terms) after every bond-list build. */
 struct BondGranBrittle::BondTerms {
   double k_normal, k_shear, k_twist, k_bend;
   double per_area, radius_per_inertia, radius_per_polar;  // sigma, tau from forces
-  double tensile_strength;                                 // c_b / tan_phi_b
+  double tensile_strength, cohesion, tan_friction;         // c_b/tan_phi_b, c_b, tan_phi_b
   double damp_normal, damp_shear, damp_twist, damp_bend;   // dashpot coefficients
   // lever arm of each end = its share of the centre distance + a fixed length
   double lever_share_a, lever_share_b, lever_fixed_a, lever_fixed_b;
+  double length0;                                          // rest length
+};
+
+/* The loads a bond's springs hold (its history but the state, rest length
+   and break step), as stored: shear force, twisting and bending moment. */
+struct BondGranBrittle::SpringLoads {
+  double shear[3], twist, bend[3];
+};
+
+/* What the force loop works out for one bond: the loads on its ends, its new
+   history, and whether it breaks (then the loads are not applied). */
+struct BondGranBrittle::BondOutcome {
+  double force_b[3];            // force on b; a receives the opposite
+  double torque_a[3], torque_b[3];
+  SpringLoads springs;          // after this step
+  double length;                // centre distance
+  double breaks;                // 1 when the bond breaks in this step, else 0
 };
 
 namespace {
 
 using BondSprings = BondGranBrittle::BondSprings;
 using BondTerms = BondGranBrittle::BondTerms;
+using BondOutcome = BondGranBrittle::BondOutcome;
+using SpringLoads = BondGranBrittle::SpringLoads;
+
+/* Entry n of a structure of arrays of records T made of doubles only: member
+   k of all entries lies in column k (values[k*rows + n]), so that a loop over
+   the entries reads and writes every member with unit stride.  The members
+   are reached as the doubles they are (no copy of the record as a whole,
+   which the vectoriser cannot split). */
+template <class T> inline void column_get(const double *values, int rows, int n, T &record)
+{
+  double *members = reinterpret_cast<double *>(&record);
+#pragma GCC unroll 32
+  for (size_t k = 0; k < sizeof(T)/sizeof(double); k++) members[k] = values[k*rows + n];
+}
+
+template <class T> inline void column_put(double *values, int rows, int n, const T &record)
+{
+  const double *members = reinterpret_cast<const double *>(&record);
+#pragma GCC unroll 32
+  for (size_t k = 0; k < sizeof(T)/sizeof(double); k++) values[k*rows + n] = members[k];
+}
+
+/* What the force loop reads of one atom, copied into columns (one per
+   member, one row per local and ghost atom) at every evaluation. */
+struct AtomState {
+  double x[3], v[3], omega[3];
+};
 
 /* Relative motion of a bonded pair, b against a, in the bond's frame. */
 struct PairMotion {
@@ -76,21 +121,21 @@ struct BondLoads {
 
 /* A vector stored perpendicular to the bond axis (shear force, bending
    moment) follows the pair: spin it with the pair's mean rotation about the
-   axis, then drop what now points along the new axis, keeping its length. */
+   axis, then drop what now points along the new axis, keeping its length.
+   Without branches (a zero vector stays zero), for the force loop. */
 inline void carry_into_frame(double *vec, const double *axis, double spin_angle)
 {
   const double length_sq = MathExtra::dot3(vec,vec);
-  if (length_sq == 0.0) return;
   double turned[3];
   MathExtra::cross3(axis,vec,turned);
   for (int k = 0; k < 3; k++) vec[k] += spin_angle*turned[k];
   const double along = MathExtra::dot3(vec,axis);
   for (int k = 0; k < 3; k++) vec[k] -= along*axis[k];
   const double new_length_sq = MathExtra::dot3(vec,vec);
-  if (new_length_sq > 0.0) {
-    const double scale = sqrt(length_sq/new_length_sq);
-    for (int k = 0; k < 3; k++) vec[k] *= scale;
-  }
+  // no branch: a zero vector gets the scale 0, and a vector turned onto the
+  // axis (new_length_sq below DBL_MIN, never seen) a finite one
+  const double scale = sqrt(length_sq/(new_length_sq > DBL_MIN ? new_length_sq : DBL_MIN));
+  for (int k = 0; k < 3; k++) vec[k] *= scale;
 }
 
 /* Elastic energy of one bond: its four springs, the bending one as applied. */
@@ -103,32 +148,31 @@ inline double spring_energy(const BondSprings &k, double stretch, const double *
          + 0.5*twist*twist/k.twist + 0.5*bending_factor*MathExtra::dot3(bend,bend)/k.bend;
 }
 
-/* The unit vector from a to b and the centre distance.  False when the
-   centres coincide. */
-inline bool bond_axis(double **x, int a, int b, PairMotion &m)
+/* The unit vector from a to b and the centre distance; the axis is not
+   finite when the centres coincide (the caller checks the length). */
+inline void bond_axis(const AtomState &a, const AtomState &b, PairMotion &m)
 {
-  MathExtra::sub3(x[b],x[a],m.axis);
+  MathExtra::sub3(b.x,a.x,m.axis);
   m.length = sqrt(MathExtra::dot3(m.axis,m.axis));
-  if (m.length <= 0.0) return false;
   const double inverse_length = 1.0/m.length;
   for (int c = 0; c < 3; c++) m.axis[c] *= inverse_length;
-  return true;
 }
 
 /* The velocities of b's shear-force point and spin relative to a's, split
    along and across the axis. */
-inline void relative_motion(double **v, double **omega, int a, int b, const BondTerms &k,
+inline void relative_motion(const AtomState &a, const AtomState &b, const BondTerms &k,
                             PairMotion &m)
 {
+  const double *v_a = a.v, *v_b = b.v, *omega_a = a.omega, *omega_b = b.omega;
   m.lever_a = k.lever_share_a*m.length + k.lever_fixed_a;
   m.lever_b = k.lever_share_b*m.length + k.lever_fixed_b;
   double spin_a[3], spin_b[3];
-  MathExtra::cross3(omega[a],m.axis,spin_a);
-  MathExtra::cross3(omega[b],m.axis,spin_b);
+  MathExtra::cross3(omega_a,m.axis,spin_a);
+  MathExtra::cross3(omega_b,m.axis,spin_b);
   double slip[3], rel_spin[3];
   for (int c = 0; c < 3; c++) {
-    slip[c] = (v[b][c] - m.lever_b*spin_b[c]) - (v[a][c] + m.lever_a*spin_a[c]);
-    rel_spin[c] = omega[b][c] - omega[a][c];
+    slip[c] = (v_b[c] - m.lever_b*spin_b[c]) - (v_a[c] + m.lever_a*spin_a[c]);
+    rel_spin[c] = omega_b[c] - omega_a[c];
   }
   m.slip_n = MathExtra::dot3(slip,m.axis);
   m.spin_n = MathExtra::dot3(rel_spin,m.axis);
@@ -137,16 +181,19 @@ inline void relative_motion(double **v, double **omega, int a, int b, const Bond
     m.spin_t[c] = rel_spin[c] - m.spin_n*m.axis[c];
   }
   double mean_spin[3];
-  for (int c = 0; c < 3; c++) mean_spin[c] = 0.5*(omega[a][c] + omega[b][c]);
+  for (int c = 0; c < 3; c++) mean_spin[c] = 0.5*(omega_a[c] + omega_b[c]);
   m.pair_spin = MathExtra::dot3(mean_spin,m.axis);
 }
 
 /* Springs: carry the stored shear force and bending moment along with the
-   pair's rotation, add this step's increments, return the elastic loads. */
-inline void elastic_forces(double *hist, const PairMotion &m, const BondTerms &k, double dt,
-                           double bending_factor, BondLoads &elastic)
+   pair's rotation, add this step's increments (next: the springs' new
+   loads), return the elastic loads. */
+inline void elastic_forces(const SpringLoads &stored, const PairMotion &m, const BondTerms &k,
+                           double dt, double bending_factor, SpringLoads &next,
+                           BondLoads &elastic)
 {
-  double *shear = &hist[SHEAR], *bend = &hist[BEND];
+  next = stored;
+  double *shear = next.shear, *bend = next.bend;
   const double pair_spin = m.pair_spin*dt;
   carry_into_frame(shear,m.axis,pair_spin);
   carry_into_frame(bend,m.axis,pair_spin);
@@ -154,14 +201,14 @@ inline void elastic_forces(double *hist, const PairMotion &m, const BondTerms &k
     shear[c] -= k.k_shear*m.slip_t[c]*dt;
     bend[c] -= k.k_bend*m.spin_t[c]*dt;
   }
-  hist[TWIST] -= k.k_twist*m.spin_n*dt;
+  next.twist = stored.twist - k.k_twist*m.spin_n*dt;
 
-  elastic.normal = -k.k_normal*(m.length - hist[LENGTH0]);  // a stretched bond pulls b back
+  elastic.normal = -k.k_normal*(m.length - k.length0);  // a stretched bond pulls b back
   for (int c = 0; c < 3; c++) {
     elastic.shear[c] = shear[c];
     elastic.bend[c] = bending_factor*bend[c];
   }
-  elastic.twist = hist[TWIST];
+  elastic.twist = next.twist;
 }
 
 /* Mohr-Coulomb test on the bond's cross-section: sigma from the normal
@@ -170,15 +217,14 @@ inline void elastic_forces(double *hist, const PairMotion &m, const BondTerms &k
    this is F_n/F_nc + |M_b|/M_bc >= 1, or that plus |F_s|/F_sc + |M_t|/M_tc
    >= 1, with F_nc = c_b A/tan_phi_b, M_bc = c_b I/(R tan_phi_b), F_sc =
    c_b A and M_tc = c_b J/R. */
-inline bool breaks(const BondLoads &elastic, const BondTerms &k, double cohesion,
-                   double tan_friction)
+inline bool breaks(const BondLoads &elastic, const BondTerms &k)
 {
   const double normal_force = -elastic.normal;  // tension positive
   const double sigma = normal_force*k.per_area
                        + sqrt(MathExtra::dot3(elastic.bend,elastic.bend))*k.radius_per_inertia;
   const double tau = sqrt(MathExtra::dot3(elastic.shear,elastic.shear))*k.per_area
                      + fabs(elastic.twist)*k.radius_per_polar;
-  return sigma >= k.tensile_strength || tau >= cohesion - sigma*tan_friction;
+  return (sigma >= k.tensile_strength) | (tau >= k.cohesion - sigma*k.tan_friction);
 }
 
 /* Dashpots: viscous loads on b against the relative velocities. */
@@ -192,32 +238,55 @@ inline void damping_forces(const PairMotion &m, const BondTerms &k, BondLoads &d
   }
 }
 
-/* Add the loads to the local ends: b gets the force and the moment, a the
-   opposite, and the shear force turns each particle at its lever arm.
-   force_b returns the force on b, for the virial. */
-inline void apply_loads(double **f, double **torque, int nlocal, int a, int b,
-                        const PairMotion &m, const BondLoads &elastic, const BondLoads &damping,
-                        double *force_b)
+/* The loads on both ends: b gets the force and the moment, a the opposite,
+   and the shear force turns each particle at its lever arm. */
+inline void end_loads(const PairMotion &m, const BondLoads &elastic, const BondLoads &damping,
+                      BondOutcome &out)
 {
   double moment_b[3], shear_b[3];
   for (int c = 0; c < 3; c++) {
     shear_b[c] = elastic.shear[c] + damping.shear[c];
-    force_b[c] = (elastic.normal + damping.normal)*m.axis[c] + shear_b[c];
+    out.force_b[c] = (elastic.normal + damping.normal)*m.axis[c] + shear_b[c];
     moment_b[c] = (elastic.twist + damping.twist)*m.axis[c] + elastic.bend[c] + damping.bend[c];
   }
   double arm_torque[3];
   MathExtra::cross3(m.axis,shear_b,arm_torque);
-  if (a < nlocal) {
-    for (int c = 0; c < 3; c++) {
-      f[a][c] -= force_b[c];
-      torque[a][c] += -m.lever_a*arm_torque[c] - moment_b[c];
-    }
+  for (int c = 0; c < 3; c++) {
+    out.torque_a[c] = -m.lever_a*arm_torque[c] - moment_b[c];
+    out.torque_b[c] = -m.lever_b*arm_torque[c] + moment_b[c];
   }
-  if (b < nlocal) {
-    for (int c = 0; c < 3; c++) {
-      f[b][c] += force_b[c];
-      torque[b][c] += -m.lever_b*arm_torque[c] + moment_b[c];
-    }
+}
+
+/* Every bond of the list at once: its outcome from its atoms' states (in
+   columns of AtomState, natoms rows), its terms and its springs' loads (in
+   columns), into columns of BondOutcome.  Nothing here is written that another
+   bond reads, and there are no branches, so the compiler evaluates several
+   bonds per instruction; broken bonds are evaluated too and their outcome is
+   ignored.  The loads reach the atoms afterwards, in bond-list order. */
+void evaluate_bonds(int nbonds, const int *end_a, const int *end_b, int natoms,
+                    const double *states, const double *springs, const double *terms,
+                    double dt, double bending_factor, double *outcomes)
+{
+#pragma GCC ivdep
+  for (int n = 0; n < nbonds; n++) {
+    AtomState a, b;
+    column_get(states,natoms,end_a[n],a);
+    column_get(states,natoms,end_b[n],b);
+    BondTerms k;
+    column_get(terms,nbonds,n,k);
+    PairMotion motion;
+    bond_axis(a,b,motion);
+    relative_motion(a,b,k,motion);
+    BondOutcome out;
+    out.length = motion.length;
+    BondLoads elastic, damping;
+    SpringLoads stored;
+    column_get(springs,nbonds,n,stored);
+    elastic_forces(stored,motion,k,dt,bending_factor,out.springs,elastic);
+    out.breaks = breaks(elastic,k) ? 1.0 : 0.0;
+    damping_forces(motion,k,damping);
+    end_loads(motion,elastic,damping,out);
+    column_put(outcomes,nbonds,n,out);
   }
 }
 
@@ -237,6 +306,7 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
   store_changed = false;
+  terms_rows = -1;
   terms_build = -1;
   join_step = -1;
   unjoined_build = -1;
@@ -462,6 +532,9 @@ BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
   terms.radius_per_inertia = k.radius/k.inertia;
   terms.radius_per_polar = k.radius/k.polar;
   terms.tensile_strength = cohesion[type]/tan_friction[type];
+  terms.cohesion = cohesion[type];
+  terms.tan_friction = tan_friction[type];
+  terms.length0 = length0;
 
   // every lever arm is affine in the centre distance
   terms.lever_fixed_a = lever(a,b,0.0);
@@ -487,6 +560,44 @@ BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
   terms.damp_twist = 2.0*beta*sqrt(inertia*k.twist);
   terms.damp_bend = 2.0*beta*sqrt(inertia*bending_factor*k.bend);
   return terms;
+}
+
+/* ----------------------------------------------------------------------
+   after a bond-list build: each entry's ends, the lower-tag end first, so
+   that the two processors holding a bond across their boundary compute
+   bit-identical histories; the rest length of bonds evaluated for the first
+   time (their length now); the constant terms of each entry, in columns
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::prepare_bonds()
+{
+  int **bondlist = neighbor->bondlist;
+  double **store = neighbor->bondhistlist;
+  const int nbondlist = neighbor->nbondlist;
+  double **x = atom->x;
+  const int *tag = atom->tag;
+  ends_a.resize(nbondlist);
+  ends_b.resize(nbondlist);
+  terms.assign((size_t) nbondlist*sizeof(BondTerms)/sizeof(double),0.0);
+  for (int n = 0; n < nbondlist; n++) {
+    const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
+    const int a = tag[i1] < tag[i2] ? i1 : i2;
+    const int b = a == i1 ? i2 : i1;
+    ends_a[n] = a;
+    ends_b[n] = b;
+    double *hist = store[n];
+    if (is_broken(hist)) continue;
+    if (hist[STATE] == UNSET) {
+      double d[3];
+      MathExtra::sub3(x[b],x[a],d);
+      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
+      hist[STATE] = INTACT;
+      hist[LENGTH0] = sqrt(MathExtra::dot3(d,d));
+    }
+    column_put(&terms[0],nbondlist,n,bond_terms(type,a,b,hist[LENGTH0]));
+  }
+  terms_rows = nbondlist;
+  terms_build = neighbor->ncalls;
 }
 
 /* ----------------------------------------------------------------------
@@ -586,18 +697,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
 
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **f = atom->f, **torque = atom->torque;
-  int *tag = atom->tag;
   const int nlocal = atom->nlocal;
   // a run's setup evaluates forces at a step already integrated: it must not
   // add a second increment to the springs (as LIGGGHTS' contact history)
   const double dt = update->setupflag ? 0.0 : update->dt;
 
   // a new bond list (or new coefficients) needs new constant terms
-  if (terms_build != neighbor->ncalls || (int) terms.size() != nbondlist) {
-    terms.resize(nbondlist);
-    terms_ready.assign(nbondlist,0);
-    terms_build = neighbor->ncalls;
-  }
+  if (terms_build != neighbor->ncalls || terms_rows != nbondlist) prepare_bonds();
   if (nbondlist > 0) store_changed = true;
   // a neighbor build has put every broken pair among the contact candidates
   if (unjoined_build != neighbor->ncalls) {
@@ -605,47 +711,59 @@ void BondGranBrittle::compute(int eflag, int vflag)
     unjoined_build = neighbor->ncalls;
   }
 
-  bool broke_here = false;
-
+  const int nall = atom->nlocal + atom->nghost;
+  atom_states.resize((size_t) nall*sizeof(AtomState)/sizeof(double));
+  for (int i = 0; i < nall; i++) {
+    AtomState state;
+    for (int c = 0; c < 3; c++) {
+      state.x[c] = x[i][c];
+      state.v[c] = v[i][c];
+      state.omega[c] = omega[i][c];
+    }
+    column_put(&atom_states[0],nall,i,state);
+  }
+  spring_loads.resize((size_t) nbondlist*sizeof(SpringLoads)/sizeof(double));
   for (int n = 0; n < nbondlist; n++) {
-    const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
+    SpringLoads stored;
+    memcpy(&stored,&store[n][SHEAR],sizeof(SpringLoads));  // SHEAR, TWIST, BEND follow each other
+    column_put(&spring_loads[0],nbondlist,n,stored);
+  }
+  outcomes.resize((size_t) nbondlist*sizeof(BondOutcome)/sizeof(double));
+  if (nbondlist > 0)
+    evaluate_bonds(nbondlist,&ends_a[0],&ends_b[0],nall,&atom_states[0],&spring_loads[0],
+                   &terms[0],dt,bending_factor,&outcomes[0]);
+
+  // the outcomes reach the store and the atoms in bond-list order
+  bool broke_here = false;
+  for (int n = 0; n < nbondlist; n++) {
     double *hist = store[n];
     if (is_broken(hist)) continue;
-
-    // Evaluate every bond from its lower-tag end so that the two processors
-    // holding a bond across their boundary compute bit-identical histories.
-    const int a = tag[i1] < tag[i2] ? i1 : i2;
-    const int b = a == i1 ? i2 : i1;
-
-    PairMotion motion;
-    if (!bond_axis(x,a,b,motion))
+    BondOutcome out;
+    column_get(&outcomes[0],nbondlist,n,out);
+    const int a = ends_a[n], b = ends_b[n];
+    if (!(out.length > 0.0))
       error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    if (hist[STATE] == UNSET) {
-      for (int k = 0; k < NHISTORY; k++) hist[k] = 0.0;
-      hist[STATE] = INTACT;
-      hist[LENGTH0] = motion.length;
-    }
-    if (!terms_ready[n]) {
-      terms[n] = bond_terms(type,a,b,hist[LENGTH0]);
-      terms_ready[n] = 1;
-    }
-    const BondTerms &k = terms[n];
-    relative_motion(v,omega,a,b,k,motion);
-
-    BondLoads elastic;
-    elastic_forces(hist,motion,k,dt,bending_factor,elastic);
-    if (breaks(elastic,k,cohesion[type],tan_friction[type])) {
+    if (out.breaks != 0.0) {
       break_bond(hist);
       unjoined.push_back(a);
       unjoined.push_back(b);
       broke_here = true;
       continue;
     }
-    BondLoads damping;
-    damping_forces(motion,k,damping);
-    double force_b[3];
-    apply_loads(f,torque,nlocal,a,b,motion,elastic,damping,force_b);
-    if (evflag) tally_energy_and_virial(a,b,type,motion.length,motion.axis,hist,force_b);
+    memcpy(&hist[SHEAR],&out.springs,sizeof(SpringLoads));
+    if (a < nlocal) {
+      for (int c = 0; c < 3; c++) {
+        f[a][c] -= out.force_b[c];
+        torque[a][c] += out.torque_a[c];
+      }
+    }
+    if (b < nlocal) {
+      for (int c = 0; c < 3; c++) {
+        f[b][c] += out.force_b[c];
+        torque[b][c] += out.torque_b[c];
+      }
+    }
+    if (evflag) tally_energy_and_virial(a,b,bondlist[n][2],out.length,hist,out.force_b);
   }
 
   // broken pairs join the contact model contact_delay steps after the first
@@ -760,8 +878,7 @@ void BondGranBrittle::store_to_atoms()
 ------------------------------------------------------------------------- */
 
 void BondGranBrittle::tally_energy_and_virial(int a, int b, int type, double length,
-                                              const double *axis, const double *hist,
-                                              const double *force_b)
+                                              const double *hist, const double *force_b)
 {
   const int nlocal = atom->nlocal;
   const double ends_here = 0.5*((a < nlocal) + (b < nlocal));
@@ -776,13 +893,15 @@ void BondGranBrittle::tally_energy_and_virial(int a, int b, int type, double len
   }
   if (vflag_either) {
     // sum over both ends of x_i (x) F_i = (x_b - x_a) (x) F_b
+    double d[3];
+    MathExtra::sub3(atom->x[b],atom->x[a],d);
     double v[6];
-    v[0] = axis[0]*length*force_b[0];
-    v[1] = axis[1]*length*force_b[1];
-    v[2] = axis[2]*length*force_b[2];
-    v[3] = axis[0]*length*force_b[1];
-    v[4] = axis[0]*length*force_b[2];
-    v[5] = axis[1]*length*force_b[2];
+    v[0] = d[0]*force_b[0];
+    v[1] = d[1]*force_b[1];
+    v[2] = d[2]*force_b[2];
+    v[3] = d[0]*force_b[1];
+    v[4] = d[0]*force_b[2];
+    v[5] = d[1]*force_b[2];
     if (vflag_global)
       for (int c = 0; c < 6; c++) virial[c] += ends_here*v[c];
     if (vflag_atom) {

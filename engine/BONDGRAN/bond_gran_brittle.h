@@ -67,9 +67,11 @@ class BondGranBrittle : public Bond {
   void store_to_atoms();
 
   // cross-section and springs of one bond; the constant terms the force
-  // loop needs (springs, dashpots, strength factors)
+  // loop needs (springs, dashpots, strength factors); what it works out
   struct BondSprings;
   struct BondTerms;
+  struct SpringLoads;
+  struct BondOutcome;
 
  private:
   // per bond type
@@ -92,11 +94,18 @@ class BondGranBrittle : public Bond {
   std::vector<int> unjoined;
   bigint unjoined_build;
 
-  // constant terms of each entry of the neighbor's bond list, valid while
-  // that list is (terms_build: neighbor build they belong to, -1 = none)
-  std::vector<BondTerms> terms;
-  std::vector<char> terms_ready;
+  // of each entry of the neighbor's bond list, valid while that list is
+  // (terms_build: neighbor build they belong to, -1 = none): its ends, the
+  // lower-tag end first, and its constant terms in columns (BondTerms,
+  // terms_rows entries); the force loop's outcomes, in columns (BondOutcome)
+  std::vector<int> ends_a, ends_b;
+  std::vector<double> terms;
+  int terms_rows;
   bigint terms_build;
+  std::vector<double> outcomes;
+  // what the force loop reads of the atoms and of the store, in columns
+  std::vector<double> atom_states, spring_loads;
+  void prepare_bonds();
   BondTerms bond_terms(int type, int a, int b, double length0) const;
   BondSprings springs(int type, int i, int j, double length0) const;
   double lever(int i, int j, double length) const;
@@ -107,8 +116,8 @@ class BondGranBrittle : public Bond {
   void break_bond(double *hist) const;
   void join_contact(int a, int b) const;
   void join_in_list(class NeighList *list, int i, int partner_tag) const;
-  void tally_energy_and_virial(int a, int b, int type, double length, const double *axis,
-                               const double *hist, const double *force_b);
+  void tally_energy_and_virial(int a, int b, int type, double length, const double *hist,
+                               const double *force_b);
 };
 
 }

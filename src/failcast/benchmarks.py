@@ -4,7 +4,7 @@
 particles and reports the cost per particle-step on one core before and
 after the stress peak, from LIGGGHTS' own loop timers, with the engine's
 build time.  It runs the same sample side by side at cautious settings
-(time step 0.5 x critical, a rebuild on the step after every break), with
+(time step 0.5 x critical, a broken pair's contact on the step after its break), with
 one change at a time up to the study's, and with ``--baseline BINARY``
 (repeatable) first on other engine builds at the cautious settings, so
 every speed-up is a ratio measured in one invocation.
@@ -95,8 +95,8 @@ def cost_per_particle_step(segments: list[dict]) -> float:
     return 1e6 * core_seconds / particle_steps
 
 
-# a time step well inside the stable range, a neighbor rebuild on the step
-# after every break and the Hertz contact every build has, then one change at
+# a time step well inside the stable range, a broken pair's contact on the
+# step after its break and the Hertz contact every build has, then one change at
 # a time up to the study's settings.  The deck leaves the bond conventions at
 # the engine's defaults: a baseline build runs its own.
 CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1, contact_model="hertz")
