@@ -224,16 +224,16 @@ def rank_of(z, box, ranks):
     return np.clip(np.floor((z - lo) / (hi - lo) * ranks), 0, ranks - 1).astype(int)
 
 
-def test_three_ranks_match_one_under_shear_with_particles_crossing_both_boundaries(tmp_path,
-                                                                                 liggghts):
-    """A sheared cluster on 1 and 3 ranks (the sub-domains are slabs along
-    z): forces, torques and the bonds' stored energy, which holds every
-    shear force, twisting and bending moment, agree to round-off step by step."""
-    packed, _ = write_cluster(tmp_path)
-    dt = 0.5 * critical_step(tmp_path)
-    steps, every = 600, 20
-    # simple shear, the rim 3 m/s along z against the axis, on a drift that
-    # carries every particle half a millimetre up in the run
+SHEAR_EVERY = 20  # steps between the sheared cluster's dumps and thermo lines
+
+
+def sheared_cluster_deck(folder, cohesion):
+    """The cluster (written to ``folder``) in 600 steps of simple shear, the rim
+    3 m/s along z against the axis, on a drift that carries every particle half
+    a millimetre up in the run: the packing, its bonds and the deck's text."""
+    packed, bonds = write_cluster(folder)
+    dt = 0.5 * critical_step(folder)
+    steps = 600
     shear_rate = 3.0 / packed.cylinder_radius
     drift = 0.5e-3 / (steps * dt)
     body = f"""\
@@ -242,10 +242,18 @@ run 0
 variable shear_vz atom {drift!r}+{shear_rate!r}*x
 velocity all set 0 0 v_shear_vz
 thermo_modify format float %.16e
-{STATE_DUMP.format(every=every)}
+{STATE_DUMP.format(every=SHEAR_EVERY)}
 run {steps}
 """
-    deck = cluster_deck(1e12, every, body)
+    return packed, bonds, cluster_deck(cohesion, SHEAR_EVERY, body)
+
+
+def test_three_ranks_match_one_under_shear_with_particles_crossing_both_boundaries(tmp_path,
+                                                                                 liggghts):
+    """A sheared cluster on 1 and 3 ranks (the sub-domains are slabs along
+    z): forces, torques and the bonds' stored energy, which holds every
+    shear force, twisting and bending moment, agree to round-off step by step."""
+    packed, _, deck = sheared_cluster_deck(tmp_path, 1e12)
     serial, serial_thermo = run_on_ranks(tmp_path, deck, 1)
     parallel, parallel_thermo = run_on_ranks(tmp_path, deck, 3)
 
@@ -265,21 +273,7 @@ def test_two_ranks_match_one_while_a_sheared_cluster_breaks(tmp_path, liggghts):
     rank of each of its atoms (a bond across the sub-domains' boundary is
     evaluated, broken and joined on both).  Broken counts agree at every
     checkpoint and the states to round-off."""
-    packed, bonds = write_cluster(tmp_path)
-    dt = 0.5 * critical_step(tmp_path)
-    steps, every = 600, 20
-    shear_rate = 3.0 / packed.cylinder_radius
-    drift = 0.5e-3 / (steps * dt)
-    body = f"""\
-timestep {dt!r}
-run 0
-variable shear_vz atom {drift!r}+{shear_rate!r}*x
-velocity all set 0 0 v_shear_vz
-thermo_modify format float %.16e
-{STATE_DUMP.format(every=every)}
-run {steps}
-"""
-    deck = cluster_deck(3e6, every, body)
+    _, bonds, deck = sheared_cluster_deck(tmp_path, 3e6)
     serial, serial_thermo = run_on_ranks(tmp_path, deck, 1)
     parallel, parallel_thermo = run_on_ranks(tmp_path, deck, 2)
     broken = serial_thermo["bb[1]"]
