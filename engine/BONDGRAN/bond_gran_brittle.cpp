@@ -5,6 +5,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <algorithm>
@@ -733,37 +734,49 @@ void BondGranBrittle::compute(int eflag, int vflag)
     evaluate_bonds(nbondlist,&ends_a[0],&ends_b[0],nall,&atom_states[0],&spring_loads[0],
                    &terms[0],dt,bending_factor,&outcomes[0]);
 
-  // the outcomes reach the store and the atoms in bond-list order
+  // the outcomes reach the store and the atoms in bond-list order, read
+  // member by member from their columns (a record assembled from them
+  // would be read back in other widths than written, which stalls)
+  const double *outcome = nbondlist > 0 ? &outcomes[0] : NULL;
+  const size_t rows = nbondlist;
+  const double *length = &outcome[offsetof(BondOutcome,length)/sizeof(double)*rows];
+  const double *breaking = &outcome[offsetof(BondOutcome,breaks)/sizeof(double)*rows];
+  const double *force_b = &outcome[offsetof(BondOutcome,force_b)/sizeof(double)*rows];
+  const double *torque_a = &outcome[offsetof(BondOutcome,torque_a)/sizeof(double)*rows];
+  const double *torque_b = &outcome[offsetof(BondOutcome,torque_b)/sizeof(double)*rows];
+  const double *springs = &outcome[offsetof(BondOutcome,springs)/sizeof(double)*rows];
+  const int nsprings = sizeof(SpringLoads)/sizeof(double);
   bool broke_here = false;
   for (int n = 0; n < nbondlist; n++) {
     double *hist = store[n];
     if (is_broken(hist)) continue;
-    BondOutcome out;
-    column_get(&outcomes[0],nbondlist,n,out);
     const int a = ends_a[n], b = ends_b[n];
-    if (!(out.length > 0.0))
+    if (!(length[n] > 0.0))
       error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    if (out.breaks != 0.0) {
+    if (breaking[n] != 0.0) {
       break_bond(hist);
       unjoined.push_back(a);
       unjoined.push_back(b);
       broke_here = true;
       continue;
     }
-    memcpy(&hist[SHEAR],&out.springs,sizeof(SpringLoads));
+    // SHEAR, TWIST and BEND follow each other, as in SpringLoads
+    for (int k = 0; k < nsprings; k++) hist[SHEAR+k] = springs[k*rows + n];
+    double force[3];
+    for (int c = 0; c < 3; c++) force[c] = force_b[c*rows + n];
     if (a < nlocal) {
       for (int c = 0; c < 3; c++) {
-        f[a][c] -= out.force_b[c];
-        torque[a][c] += out.torque_a[c];
+        f[a][c] -= force[c];
+        torque[a][c] += torque_a[c*rows + n];
       }
     }
     if (b < nlocal) {
       for (int c = 0; c < 3; c++) {
-        f[b][c] += out.force_b[c];
-        torque[b][c] += out.torque_b[c];
+        f[b][c] += force[c];
+        torque[b][c] += torque_b[c*rows + n];
       }
     }
-    if (evflag) tally_energy_and_virial(a,b,bondlist[n][2],out.length,hist,out.force_b);
+    if (evflag) tally_energy_and_virial(a,b,bondlist[n][2],length[n],hist,force);
   }
 
   // broken pairs join the contact model contact_delay steps after the first
