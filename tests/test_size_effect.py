@@ -13,6 +13,7 @@ from failcast import size_effect
 def summary(scale: float, seed: int, particles: int, E: float, ucs: float) -> dict:
     return {"scale": scale, "sample": {"seed": seed, "radius": 5e-3 * scale, "height": 20e-3 * scale},
             "particles": particles, "bonds": 3 * particles, "youngs_modulus": E, "ucs": ucs,
+            "solid_fraction": 0.7, "coordination_number": 6.9,
             "poisson_ratio": 0.2, "critical_strain": 0.005, "steps": 50_000, "ranks": 2,
             "wall_time": 100.0 * scale**3}
 

@@ -12,7 +12,9 @@ size).  ``snakemake --cores 2 size_effect`` tests that claim:
   micro-parameters, at the study's strain rate: the platen speed grows with
   the scale (the time step, set by the smallest grain, stays the same);
 - a table of E, UCS, Poisson's ratio and critical strain against size (mean and
-  spread over the seeds, change against the smallest size, run times), and a
+  spread over the seeds, change against the smallest size, run times), with the
+  packings' solid fraction and coordination number, which the cylinder's wall
+  changes most in the smallest samples, and a
   figure of the stress and the seven features against strain.
 
 One packing is one realisation of a random sample: a difference between sizes
@@ -69,6 +71,8 @@ def run_rows(summaries: list[dict]) -> pd.DataFrame:
             "scale": summary["scale"], "seed": sample["seed"],
             "diameter_mm": 2e3 * sample["radius"], "height_mm": 1e3 * sample["height"],
             "particles": summary["particles"], "bonds": summary["bonds"],
+            "solid_fraction": summary["solid_fraction"],
+            "coordination_number": summary["coordination_number"],
             **{name: summary[name] for name, _, _ in PROPERTIES},
             "steps": summary["steps"], "ranks": summary["ranks"],
             "wall_time_s": summary["wall_time"],
@@ -85,7 +89,10 @@ def size_table(runs: pd.DataFrame) -> pd.DataFrame:
     for scale, group in runs.groupby("scale", sort=True):
         row = {"scale": scale_label(scale),
                "size (mm)": f"{group.diameter_mm.iloc[0]:.4g} x {group.height_mm.iloc[0]:.4g}",
-               "particles": f"{group.particles.mean():.0f}", "seeds": len(group)}
+               "particles": f"{group.particles.mean():.0f}", "seeds": len(group),
+               # a small cylinder packs its largest grains against the wall
+               "solid fraction": f"{group.solid_fraction.mean():.3f}",
+               "coordination number": f"{group.coordination_number.mean():.2f}"}
         for name, heading, unit in PROPERTIES:
             values = group[name] * unit
             spread = f" ± {values.std(ddof=1):#.2g}" if len(group) > 1 else ""
