@@ -196,10 +196,11 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
         "significant_change": {"c_b": 1.3}, "laboratory": {}}}
     del config["rocks"]["tiny"]["micro"]["damping"]
     # a rock without laboratory ranges: nothing to calibrate to; and no rock1 for the
-    # benchmark and the ESyS validation
+    # benchmark, the ESyS validation and the size effect
     config["calibration"]["enabled"] = False
     config["benchmark"]["rock"] = "tiny"
     config["validation"] = {"rock": "tiny"}
+    config["size_effect"] = {"rock": "tiny"}
     # nor the paper's ranges of E_b and c_b to draw the paper design's runs within
     config["study"]["designs"]["paper"]["spread"] = {"E_b": 0.002, "c_b": 0.007}
     config["sample"]["packer"] = SMALL_CYLINDER.packer  # the test rock's sample, as packed

@@ -61,8 +61,9 @@ def test_the_guard_allows_for_a_printed_time_step_and_no_more(tmp_path, liggghts
 
 def test_blow_up_past_the_guard_is_caught_not_silent(tmp_path, liggghts):
     # with the guard lifted, 2.5 times the critical step breaks down: the
-    # integrator makes energy, and the run is rejected
-    with pytest.raises(UnphysicalRun, match="exceeds the .* work the platens did"):
+    # integrator makes energy and throws particles out, and the run is rejected
+    with pytest.raises(UnphysicalRun, match="exceeds the .* work the platens did|"
+                                            "particles left the sample before failure"):
         compress(tmp_path, dt_fraction=2.5, dt_safety=5.0)
     assert not (tmp_path / "macro.json").exists()
 

@@ -168,6 +168,7 @@ def first_rock_dropped(config: dict) -> dict:
     del config["rocks"]["rock1"]
     config["benchmark"]["rock"] = "rock2"
     config["validation"] = {"rock": "rock2"}
+    config["size_effect"]["rock"] = "rock2"
     return config
 
 
