@@ -41,7 +41,7 @@ def test_the_table_sets_each_change_beside_the_seed_spread():
     assert table.loc["1", "E (GPa)"] == "21 ± 1.0"  # mean 21 GPa, sample std 1 GPa
     assert table.loc["2", "E change"] == "+10.0 %"  # 23.1 against the mean 21
     assert table.loc["2", "UCS change"] == "-10.0 %"  # 90 against the mean 100
-    assert table.loc["2", "size (mm)"] == "20 x 40"
+    assert table.loc["2", "diameter x height (mm)"] == "20 x 40"
     # core time: 2 ranks x 800 s over 12,700 particles x 50,000 steps
     assert float(table.loc["2", "core-µs per particle-step"]) == pytest.approx(
         1e6 * 1600 / (12_700 * 50_000), rel=1e-2)

@@ -88,7 +88,7 @@ def size_table(runs: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for scale, group in runs.groupby("scale", sort=True):
         row = {"scale": scale_label(scale),
-               "size (mm)": f"{group.diameter_mm.iloc[0]:.4g} x {group.height_mm.iloc[0]:.4g}",
+               "diameter x height (mm)": f"{group.diameter_mm.iloc[0]:.4g} x {group.height_mm.iloc[0]:.4g}",
                "particles": f"{group.particles.mean():.0f}", "seeds": len(group),
                # a small cylinder packs its largest grains against the wall
                "solid fraction": f"{group.solid_fraction.mean():.3f}",
