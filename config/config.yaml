@@ -151,6 +151,7 @@ benchmark:
     contact_delay: [1, 50]
     checkpoint_every: [500, 2000]
     radius_scale: [0.8, 1.25]
+    sort_every: [0, 100]  # round-off twins of the study's settings: the features' noise floor
   seeds: [1, 2, 3]   # packings; each point's error is its mean over them
   runs_per_rock: [2, 4, 6, 8, 10]
   checkpoint_strides: [1, 2, 4]

@@ -43,6 +43,7 @@ benchmark:
     contact_delay: [1]
     checkpoint_every: [100]
     radius_scale: [0.8]
+    sort_every: [0]
   seeds: [1, 2]
   runs_per_rock: [2, 4]
   checkpoint_strides: [1, 2]

@@ -86,6 +86,22 @@ def test_same_seeds_give_the_same_run(reference, tmp_path):
 
 
 @pytest.mark.engine
+def test_sorting_the_atoms_changes_the_run_by_round_off_only(reference, tmp_path):
+    # the study sorts the atoms in space every 1000 steps (and at each
+    # checkpoint's setup); never sorting keeps the packer's order, so the force
+    # sums run in another order, which may change the last digits only
+    unsorted = compress(tmp_path, sort_every=0)
+    assert "atom_modify     map array sort 0 0" in (tmp_path / "in.compression").read_text()
+    both = reference.checkpoints.merge(unsorted.checkpoints, on="step", suffixes=("", "_unsorted"))
+    intact = both[both.broken_bonds == 0]
+    assert len(intact) >= 3 and (intact.broken_bonds_unsorted == 0).all()
+    drift = (intact.stress_unsorted - intact.stress).abs().max()
+    assert drift <= 1e-9 * reference.summary["ucs"]
+    assert unsorted.summary["youngs_modulus"] == pytest.approx(
+        reference.summary["youngs_modulus"], rel=1e-7)
+
+
+@pytest.mark.engine
 def test_time_step_above_critical_is_refused_with_the_log_named(tmp_path, liggghts):
     with pytest.raises(EngineError, match="critical time step") as failure:
         compress(tmp_path, dt_fraction=1.5)

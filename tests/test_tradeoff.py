@@ -56,6 +56,21 @@ def test_keeps_the_study_value_unless_another_is_faster_on_every_packing():
     assert recommend(consistently_faster, tolerance=0.02)["contact_delay"]["value"] == 50
 
 
+def test_the_feature_floor_is_what_round_off_alone_gives():
+    # dt 1.4 is twice as fast and within tolerance; its features, 0.80 from the
+    # reference, drift past the study's own 0.60 ...
+    table = sweep_table()
+    table.loc[table.value == 1.4, "feature_error"] = 0.80
+    assert recommend(table, tolerance=0.02)["dt_fraction"]["value"] == 0.7
+    # ... but not past a round-off twin of the study's settings (the atoms sorted
+    # at another interval), which errs by 0.75: then round-off alone explains them
+    twin = pd.DataFrame([("sort_every", 100, False, 41.0, 0.98, 0.0, 0.01, 0.75)],
+                        columns=table.columns)
+    assert recommend(pd.concat([table, twin]), tolerance=0.02)["dt_fraction"]["value"] == 1.4
+    with pytest.raises(ValueError, match="no row of the study's settings"):
+        recommend(table[~table.study_setting], tolerance=0.02)
+
+
 def curves(shift=0.0, platen_speed=None):
     """Feature curves against strain; at a ``platen_speed`` (m/s) the velocity
     features scale with it, as a platen pushing faster drives every grain faster."""
@@ -115,7 +130,30 @@ def test_the_summary_averages_signed_errors_over_packings_and_keeps_the_worst():
     # faster on average, but not on every packing: the study's 0.7 stays
     assert sweep.recommendation["recommended"]["dt_fraction"]["value"] == 0.7
     assert sweep.recommendation["study_uses"] == {"dt_fraction": 0.7}
+    assert sweep.recommendation["feature_floor"] == pytest.approx(study.feature_error)
     assert "100.0 s" in sweep.title
+
+
+def test_round_off_twins_set_the_feature_floor_and_are_tabled_per_packing():
+    # a twin that round-off moved on packing 1 (its curves shifted) and left
+    # bitwise alone on packing 2
+    runs = {
+        "reference": {"seed1": sweep_run(100.0, 10e9, 50e6), "seed2": sweep_run(100.0, 20e9, 60e6)},
+        "study": {"seed1": sweep_run(40.0, 10e9, 50e6, shift=0.05),
+                  "seed2": sweep_run(50.0, 20e9, 60e6, shift=0.05)},
+        "sort_every__0": {"seed1": sweep_run(40.0, 10e9, 50e6, shift=0.3),
+                          "seed2": sweep_run(50.0, 20e9, 60e6, shift=0.05)},
+    }
+    benchmark = {"rock": "rock1", "tolerance": 0.02, "knobs": {"sort_every": [0]}}
+    sweep = summarise(runs, benchmark, Loading())
+    twins = sweep.round_off.set_index("seed")
+    assert list(twins.point) == ["sort_every__0"] * 2
+    assert (twins.loc["seed2", FEATURES] == 0).all()
+    assert (twins.loc["seed1", FEATURES] > 0).all()
+    rows = sweep.table.set_index("value")
+    # the twin errs more than the study's own settings, so it sets the floor
+    assert rows.loc[0.0].feature_error > rows.loc[1000.0].feature_error
+    assert sweep.recommendation["feature_floor"] == pytest.approx(rows.loc[0.0].feature_error)
 
 
 def test_point_names_round_trip_and_the_reference_changes_only_its_settings():

@@ -317,9 +317,15 @@ def test_the_tradeoff_target_writes_its_table_plot_and_recommendation(smoke):
     pareto = smoke / "results/benchmark/pareto.png"
     assert pareto.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     recommended = json.loads((smoke / "results/benchmark/recommended.json").read_text())
-    assert set(recommended["recommended"]) == {"dt_fraction", "skin_fraction", "contact_delay"}
+    assert set(recommended["recommended"]) == {"dt_fraction", "skin_fraction", "contact_delay",
+                                                "sort_every"}
     for knob, choice in recommended["recommended"].items():
         assert choice["value"] in set(table[table.knob == knob].value)
+    # the round-off twins, per packing and feature, against the study's settings
+    twins = pd.read_csv(smoke / "results/benchmark/round_off.csv")
+    assert set(twins.point) == {f"sort_every__{v}" for v in settings["knobs"]["sort_every"]}
+    assert len(twins) == len(settings["knobs"]["sort_every"]) * len(settings["seeds"])
+    assert recommended["feature_floor"] >= table[table.study_setting].feature_error.max()
     curve = pd.read_csv(smoke / "results/benchmark/learning_curve.csv")
     assert set(curve.runs_per_rock) == set(settings["runs_per_rock"])
     assert set(curve.checkpoint_stride) == set(settings["checkpoint_strides"])

@@ -125,6 +125,7 @@ class Loading:
     max_steps: int = _loading_default("max_steps")
     skin_fraction: float = _loading_default("skin_fraction")
     contact_delay: int = _loading_default("contact_delay")
+    sort_every: int = _loading_default("sort_every")
     friction: float = _loading_default("friction")
     contact_model: str = _loading_default("contact_model")
     platen_stiffness: float = _loading_default("platen_stiffness")
@@ -138,6 +139,8 @@ class Loading:
         for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
+        if self.sort_every < 0:
+            raise ValueError(f"loading sort_every must be >= 0 (0: never sort), got {self.sort_every}")
         if self.contact_model not in CONTACT_MODELS:
             raise ValueError(f"loading contact_model must be one of {sorted(CONTACT_MODELS)}, "
                              f"got {self.contact_model!r}")

@@ -117,7 +117,7 @@ def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: Mi
         "checkpoint_file": "checkpoints.txt",
         "final_state": _final_state_commands(loading.particle_dumps),
         "stop_fraction": loading.stop_fraction, "min_stop_strain": loading.min_stop_strain,
-        "max_steps": loading.max_steps,
+        "max_steps": loading.max_steps, "sort_every": loading.sort_every,
     }
     deck = folder / "in.compression"
     write_text(deck, render("compression.in", parameters))

@@ -28,13 +28,18 @@ sample's peak by a percent or two.  So every point runs on several packings
 (seeds), each against its own references, and a point's error is the mean of
 the signed errors (the knob's systematic effect); the worst single packing is
 reported beside it.  The recommended setting of each numerical knob (time
-step, skin, contact delay) is its fastest value that passes two tests:
+step, skin, contact delay, sort interval) is its fastest value that passes
+two tests:
 
 - its systematic E and UCS errors lie within the tolerance;
 - its features (the models' inputs) stay as close to the same-rate reference
-  as the knob's closest value does, within ``FEATURE_SLACK``: the velocity
-  features are as chaotic as the peak, so the knob's best value marks their
-  floor.
+  as round-off alone leaves the study's settings, within ``FEATURE_SLACK``.
+  The velocity features are as chaotic as the peak: the mean velocities of a
+  run and of its round-off twin differ by about one spread of their curves.
+  The twins are the values of ``ROUND_OFF_KNOB``, the interval at which
+  LIGGGHTS sorts the atoms in memory, which reorders the sums and nothing
+  else; the floor is the largest feature error among them and the study's
+  own settings.
 
 The study's own value is kept unless a passing value is faster than it on
 every packing, by more than ``TIMING_NOISE``.  Wall times scatter: two runs of
@@ -56,8 +61,12 @@ import pandas as pd
 from failcast.parameters import Loading, Sample
 from failcast.quantities import FEATURES
 
-LOADING_KNOBS = ("dt_fraction", "platen_speed", "skin_fraction", "checkpoint_every", "contact_delay")
-INTEGER_KNOBS = ("checkpoint_every", "contact_delay")
+LOADING_KNOBS = ("dt_fraction", "platen_speed", "skin_fraction", "checkpoint_every",
+                 "contact_delay", "sort_every")
+INTEGER_KNOBS = ("checkpoint_every", "contact_delay", "sort_every")
+# its values change only the order of the atoms in memory: runs at them are the
+# study's settings up to round-off
+ROUND_OFF_KNOB = "sort_every"
 RESOLUTION = "radius_scale"  # multiplies r_min and r_max: coarser or finer samples
 PROPERTIES = ("youngs_modulus", "ucs", "critical_strain", "failure_time")
 
@@ -129,16 +138,21 @@ def point_settings(sample: Sample, loading: Loading, knob: str, value: float) ->
     return sample, dataclasses.replace(loading, **{knob: cast(value)})
 
 
-def feature_error(run: pd.DataFrame, reference: pd.DataFrame) -> float:
-    """Mean over features of the RMS curve difference against strain, over the reference spread."""
+def feature_errors(run: pd.DataFrame, reference: pd.DataFrame) -> dict[str, float]:
+    """Per feature, the RMS curve difference against strain over the reference's spread."""
     before_end = run.strain <= reference.strain.max()
-    errors = []
+    errors = {}
     for feature in FEATURES:
         expected = np.interp(run.strain[before_end], reference.strain, reference[feature])
         spread = reference[feature].std()
         difference = run[feature][before_end].to_numpy() - expected
-        errors.append(np.sqrt(np.mean(difference ** 2)) / spread if spread > 0 else 0.0)
-    return float(np.mean(errors))
+        errors[feature] = float(np.sqrt(np.mean(difference ** 2)) / spread) if spread > 0 else 0.0
+    return errors
+
+
+def feature_error(run: pd.DataFrame, reference: pd.DataFrame) -> float:
+    """The mean over the features of ``feature_errors``."""
+    return float(np.mean(list(feature_errors(run, reference).values())))
 
 
 def compare(point: tuple[dict, pd.DataFrame], reference: tuple[dict, pd.DataFrame],
@@ -197,6 +211,7 @@ class SweepSummary:
     table: pd.DataFrame  # one row per knob value: cost and errors over the packings
     title: str
     recommendation: dict  # what recommended.json holds
+    round_off: pd.DataFrame  # per round-off twin and packing: feature_errors against the study's run
 
 
 def summarise(runs: dict[str, dict[str, tuple[dict, pd.DataFrame]]], benchmark: dict,
@@ -262,16 +277,21 @@ def summarise(runs: dict[str, dict[str, tuple[dict, pd.DataFrame]]], benchmark: 
              f"{reference_steps:.0f} steps, {reference_speed:g} m/s; features against its "
              "knobs at the point's platen speed, rate_feature_error: that run against it)")
     recommended = recommend(table, benchmark["tolerance"])
-    recommendation = {"tolerance": benchmark["tolerance"], "recommended": recommended,
+    recommendation = {"tolerance": benchmark["tolerance"],
+                      "feature_floor": round_off_floor(table), "recommended": recommended,
                       "study_uses": {k: getattr(study_loading, k, 1.0) for k in recommended}}
-    return SweepSummary(table, title, recommendation)
+    twins = [{"point": point, "seed": seed, **feature_errors(run[1], study_runs[seed][1])}
+             for point, point_runs in by_point.items() if parse_point(point)[0] == ROUND_OFF_KNOB
+             for seed, run in sorted(point_runs.items())]
+    round_off = pd.DataFrame(twins, columns=["point", "seed", *FEATURES])
+    return SweepSummary(table, title, recommendation, round_off)
 
 
 # Knobs that only change how the model is integrated.  Platen speed, checkpoint
 # interval and particle size define the experiment (time to failure in ms,
 # the paper's checkpoint every 1000 steps, the sample): they are measured and
 # reported, not recommended away.
-NUMERICAL_KNOBS = ("dt_fraction", "skin_fraction", "contact_delay")
+NUMERICAL_KNOBS = ("dt_fraction", "skin_fraction", "contact_delay", "sort_every")
 FEATURE_SLACK = 1.1
 TIMING_NOISE = 0.05
 
@@ -279,9 +299,9 @@ TIMING_NOISE = 0.05
 def recommend(table: pd.DataFrame, tolerance: float) -> dict:
     """Per numerical knob, the fastest value that passes (see the module's
     notes); the study's value unless a passing one is faster on every packing."""
+    feature_floor = round_off_floor(table)
     chosen = {}
     for knob, rows in table[table.knob.isin(NUMERICAL_KNOBS)].groupby("knob"):
-        feature_floor = rows.feature_error.min()
         good = rows[(rows.youngs_modulus_error <= tolerance) & (rows.ucs_error <= tolerance)
                     & (rows.feature_error <= FEATURE_SLACK * feature_floor)]
         if not len(good):
@@ -293,6 +313,15 @@ def recommend(table: pd.DataFrame, tolerance: float) -> dict:
                         "youngs_modulus_error": best["youngs_modulus_error"],
                         "ucs_error": best["ucs_error"], "feature_error": best["feature_error"]}
     return chosen
+
+
+def round_off_floor(table: pd.DataFrame) -> float:
+    """The largest feature error of a run that differs from the study's
+    settings by round-off alone: the study's own, or one of ``ROUND_OFF_KNOB``'s."""
+    twins = table[table.study_setting | (table.knob == ROUND_OFF_KNOB)]
+    if not len(twins):
+        raise ValueError("the sweep table has no row of the study's settings")
+    return float(twins.feature_error.max())
 
 
 def pareto_figure(table: pd.DataFrame, path: Path, tolerance: float) -> Path:

@@ -33,6 +33,8 @@ rule tradeoff:
         csv="results/benchmark/tradeoff.csv",
         pareto="results/benchmark/pareto.png",
         recommended="results/benchmark/recommended.json",
+        round_off="results/benchmark/round_off.md",
+        round_off_csv="results/benchmark/round_off.csv",
         curve="results/benchmark/learning_curve.md",
         curve_csv="results/benchmark/learning_curve.csv",
     log:

@@ -23,6 +23,13 @@ benchmark = snakemake.params.benchmark
 sweep = tradeoff.summarise(runs, benchmark, loading_of(snakemake.params.loading))
 tables.write_table(sweep.table, snakemake.output.table, snakemake.output.csv, sweep.title)
 tradeoff.pareto_figure(sweep.table, snakemake.output.pareto, benchmark["tolerance"])
+tables.write_table(
+    sweep.round_off,
+    snakemake.output.round_off,
+    snakemake.output.round_off_csv,
+    "Round-off twins against the study's settings on the same packing: per feature, the RMS "
+    "curve difference in spreads of the study's curve",
+)
 write_text(
     snakemake.output.recommended, json.dumps(sweep.recommendation, indent=2, default=float) + "\n"
 )
