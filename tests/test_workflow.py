@@ -12,6 +12,7 @@ table, plot and recommendation.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -250,6 +251,15 @@ def test_an_interrupted_run_resumes_without_recomputing(tmp_path, liggghts):
     finished = {run: (runs / run / "macro.json").stat().st_mtime_ns
                 for run in finished_runs(snakemake_log)}
     os.killpg(process.pid, signal.SIGINT)  # as Ctrl-C does
+    # a Ctrl-C can go unanswered (seen once in a clean-clone run, where the workflow
+    # then ran to its end): press it again every 10 s, as a user would
+    for _ in range(12):
+        try:
+            process.wait(timeout=10)
+            break
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):  # it may end in between
+                os.killpg(process.pid, signal.SIGINT)
     process.wait(timeout=120)
     assert len(finished) >= 2
     # a run folder without both results is unfinished, never half-written
