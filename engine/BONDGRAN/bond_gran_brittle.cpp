@@ -33,6 +33,8 @@ using MathConst::MY_PI;
 static const char HISTORY_FIX_ID[] = "failcast_bond_history";
 static const double NO_BOND_LIMIT = 1.0e300;
 static const double PRINTED_ROUNDING = 1.0e-12;
+static const char UNWRITTEN_LOADS[] =
+  "Bond gran/brittle: the bond list was rebuilt before the bonds' loads were written back";
 
 /* Cross-section and spring constants of one bond. */
 struct BondGranBrittle::BondSprings {
@@ -59,17 +61,22 @@ struct BondGranBrittle::SpringLoads {
   double shear[3], twist, bend[3];
 };
 
-/* What the force loop works out for one bond: the loads on its ends, its new
-   history, and whether it breaks (then the loads are not applied). */
+/* What the force loop works out for one bond besides its springs' new loads
+   (which replace the old in their columns): the loads on its ends, and
+   whether it breaks (then the loads are not applied). */
 struct BondGranBrittle::BondOutcome {
   double force_b[3];            // force on b; a receives the opposite
   double torque_a[3], torque_b[3];
-  SpringLoads springs;          // after this step
   double length;                // centre distance
   double breaks;                // 1 when the bond breaks in this step, else 0
 };
 
 namespace {
+
+/* Bonds evaluated together before their loads reach the atoms: their
+   outcomes (11 doubles each) then stay in the first-level cache between
+   the two passes instead of streaming through memory. */
+const int BOND_BLOCK = 128;
 
 using BondSprings = BondGranBrittle::BondSprings;
 using BondTerms = BondGranBrittle::BondTerms;
@@ -140,13 +147,21 @@ inline void carry_into_frame(double *vec, const double *axis, double spin_angle)
 }
 
 /* Elastic energy of one bond: its four springs, the bending one as applied. */
-inline double spring_energy(const BondSprings &k, double stretch, const double *hist,
+inline double spring_energy(const BondSprings &k, double stretch, const SpringLoads &loads,
                             double bending_factor)
 {
-  const double *shear = &hist[SHEAR], *bend = &hist[BEND];
-  const double twist = hist[TWIST];
-  return 0.5*k.normal*stretch*stretch + 0.5*MathExtra::dot3(shear,shear)/k.shear
-         + 0.5*twist*twist/k.twist + 0.5*bending_factor*MathExtra::dot3(bend,bend)/k.bend;
+  return 0.5*k.normal*stretch*stretch + 0.5*MathExtra::dot3(loads.shear,loads.shear)/k.shear
+         + 0.5*loads.twist*loads.twist/k.twist
+         + 0.5*bending_factor*MathExtra::dot3(loads.bend,loads.bend)/k.bend;
+}
+
+/* The spring loads in a store row: SHEAR, TWIST and BEND follow each other,
+   as the members of SpringLoads do. */
+inline SpringLoads stored_loads(const double *hist)
+{
+  SpringLoads loads;
+  memcpy(&loads,&hist[SHEAR],sizeof(SpringLoads));
+  return loads;
 }
 
 /* The unit vector from a to b and the centre distance; the axis is not
@@ -258,36 +273,39 @@ inline void end_loads(const PairMotion &m, const BondLoads &elastic, const BondL
   }
 }
 
-/* Every bond of the list at once: its outcome from its atoms' states (in
-   columns of AtomState, natoms rows), its terms and its springs' loads (in
-   columns), into columns of BondOutcome.  Nothing here is written that another
-   bond reads, and there are no branches, so the compiler evaluates several
-   bonds per instruction; broken bonds are evaluated too and their outcome is
-   ignored.  The loads reach the atoms afterwards, in bond-list order. */
-void evaluate_bonds(int nbonds, const int *end_a, const int *end_b, int natoms,
-                    const double *states, const double *springs, const double *terms,
-                    double dt, double bending_factor, double *outcomes)
+/* The count bonds of the list from entry first on: each one's outcome from
+   its atoms' states (in columns of AtomState, natoms rows), its terms and its
+   springs' loads (in columns of rows entries), into columns of BondOutcome of
+   BOND_BLOCK rows; the springs' new loads replace the old.  Nothing here is
+   written that another bond reads, and there are no branches, so the
+   compiler evaluates several bonds per instruction; broken bonds are
+   evaluated too and their outcome is ignored. */
+void evaluate_bonds(int first, int count, int rows, const int *end_a, const int *end_b,
+                    int natoms, const double *states, const double *terms, double dt,
+                    double bending_factor, double *springs, double *outcomes)
 {
 #pragma GCC ivdep
-  for (int n = 0; n < nbonds; n++) {
+  for (int block_row = 0; block_row < count; block_row++) {
+    const int n = first + block_row;
     AtomState a, b;
     column_get(states,natoms,end_a[n],a);
     column_get(states,natoms,end_b[n],b);
     BondTerms k;
-    column_get(terms,nbonds,n,k);
+    column_get(terms,rows,n,k);
     PairMotion motion;
     bond_axis(a,b,motion);
     relative_motion(a,b,k,motion);
     BondOutcome out;
     out.length = motion.length;
     BondLoads elastic, damping;
-    SpringLoads stored;
-    column_get(springs,nbonds,n,stored);
-    elastic_forces(stored,motion,k,dt,bending_factor,out.springs,elastic);
+    SpringLoads stored, next;
+    column_get(springs,rows,n,stored);
+    elastic_forces(stored,motion,k,dt,bending_factor,next,elastic);
     out.breaks = breaks(elastic,k) ? 1.0 : 0.0;
     damping_forces(motion,k,damping);
     end_loads(motion,elastic,damping,out);
-    column_put(outcomes,nbonds,n,out);
+    column_put(springs,rows,n,next);
+    column_put(outcomes,BOND_BLOCK,block_row,out);
   }
 }
 
@@ -309,6 +327,7 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   store_changed = false;
   terms_rows = -1;
   terms_build = -1;
+  springs_build = -1;
   join_step = -1;
   unjoined_build = -1;
   // the neighbor's bond list then carries a store row per entry, gathered
@@ -469,9 +488,10 @@ void BondGranBrittle::init_style()
     fixarg[2] = (char *) "bond/gran/history";
     modify->add_fix(3,fixarg);
   }
+  // the neighbor counts its builds from 0 again in every run (post_run has
+  // written the last run's loads back)
   check_pending = true;
-  terms_build = -1;
-  unjoined_build = -1;
+  terms_build = springs_build = unjoined_build = -1;
 }
 
 /* ----------------------------------------------------------------------
@@ -577,6 +597,9 @@ void BondGranBrittle::prepare_bonds()
   const int nbondlist = neighbor->nbondlist;
   double **x = atom->x;
   const int *tag = atom->tag;
+  // the store was gathered from the atoms: the loads in the columns must be there
+  if (store_changed)
+    error->one(FLERR,UNWRITTEN_LOADS);
   ends_a.resize(nbondlist);
   ends_b.resize(nbondlist);
   terms.assign((size_t) nbondlist*sizeof(BondTerms)/sizeof(double),0.0);
@@ -597,8 +620,31 @@ void BondGranBrittle::prepare_bonds()
     }
     column_put(&terms[0],nbondlist,n,bond_terms(type,a,b,hist[LENGTH0]));
   }
+  spring_loads.resize((size_t) nbondlist*sizeof(SpringLoads)/sizeof(double));
+  for (int n = 0; n < nbondlist; n++)
+    column_put(&spring_loads[0],nbondlist,n,stored_loads(store[n]));
   terms_rows = nbondlist;
-  terms_build = neighbor->ncalls;
+  terms_build = springs_build = neighbor->ncalls;
+}
+
+/* ----------------------------------------------------------------------
+   the springs' loads of the intact bonds, from their columns (where the
+   force loop keeps them between bond-list builds) into the store
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::springs_to_store()
+{
+  if (springs_build != neighbor->ncalls)
+    error->one(FLERR,UNWRITTEN_LOADS);
+  double **store = neighbor->bondhistlist;
+  const size_t rows = neighbor->nbondlist;
+  const int nsprings = sizeof(SpringLoads)/sizeof(double);
+  for (size_t n = 0; n < rows; n++) {
+    double *hist = store[n];
+    if (is_broken(hist)) continue;
+    // SHEAR, TWIST and BEND follow each other, as in SpringLoads
+    for (int k = 0; k < nsprings; k++) hist[SHEAR+k] = spring_loads[k*rows + n];
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -685,7 +731,6 @@ void BondGranBrittle::compute(int eflag, int vflag)
   if (eflag || vflag) ev_setup(eflag,vflag);
   else evflag = 0;
 
-  int **bondlist = neighbor->bondlist;
   double **store = neighbor->bondhistlist;
   const int nbondlist = neighbor->nbondlist;
   if (nbondlist > 0 && store == NULL)
@@ -697,8 +742,6 @@ void BondGranBrittle::compute(int eflag, int vflag)
   }
 
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
-  double **f = atom->f, **torque = atom->torque;
-  const int nlocal = atom->nlocal;
   // a run's setup evaluates forces at a step already integrated: it must not
   // add a second increment to the springs (as LIGGGHTS' contact history)
   const double dt = update->setupflag ? 0.0 : update->dt;
@@ -723,60 +766,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
     }
     column_put(&atom_states[0],nall,i,state);
   }
-  spring_loads.resize((size_t) nbondlist*sizeof(SpringLoads)/sizeof(double));
-  for (int n = 0; n < nbondlist; n++) {
-    SpringLoads stored;
-    memcpy(&stored,&store[n][SHEAR],sizeof(SpringLoads));  // SHEAR, TWIST, BEND follow each other
-    column_put(&spring_loads[0],nbondlist,n,stored);
-  }
-  outcomes.resize((size_t) nbondlist*sizeof(BondOutcome)/sizeof(double));
-  if (nbondlist > 0)
-    evaluate_bonds(nbondlist,&ends_a[0],&ends_b[0],nall,&atom_states[0],&spring_loads[0],
-                   &terms[0],dt,bending_factor,&outcomes[0]);
-
-  // the outcomes reach the store and the atoms in bond-list order, read
-  // member by member from their columns (a record assembled from them
-  // would be read back in other widths than written, which stalls)
-  const double *outcome = nbondlist > 0 ? &outcomes[0] : NULL;
-  const size_t rows = nbondlist;
-  const double *length = &outcome[offsetof(BondOutcome,length)/sizeof(double)*rows];
-  const double *breaking = &outcome[offsetof(BondOutcome,breaks)/sizeof(double)*rows];
-  const double *force_b = &outcome[offsetof(BondOutcome,force_b)/sizeof(double)*rows];
-  const double *torque_a = &outcome[offsetof(BondOutcome,torque_a)/sizeof(double)*rows];
-  const double *torque_b = &outcome[offsetof(BondOutcome,torque_b)/sizeof(double)*rows];
-  const double *springs = &outcome[offsetof(BondOutcome,springs)/sizeof(double)*rows];
-  const int nsprings = sizeof(SpringLoads)/sizeof(double);
+  outcomes.resize((size_t) BOND_BLOCK*sizeof(BondOutcome)/sizeof(double));
   bool broke_here = false;
-  for (int n = 0; n < nbondlist; n++) {
-    double *hist = store[n];
-    if (is_broken(hist)) continue;
-    const int a = ends_a[n], b = ends_b[n];
-    if (!(length[n] > 0.0))
-      error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    if (breaking[n] != 0.0) {
-      break_bond(hist);
-      unjoined.push_back(a);
-      unjoined.push_back(b);
-      broke_here = true;
-      continue;
-    }
-    // SHEAR, TWIST and BEND follow each other, as in SpringLoads
-    for (int k = 0; k < nsprings; k++) hist[SHEAR+k] = springs[k*rows + n];
-    double force[3];
-    for (int c = 0; c < 3; c++) force[c] = force_b[c*rows + n];
-    if (a < nlocal) {
-      for (int c = 0; c < 3; c++) {
-        f[a][c] -= force[c];
-        torque[a][c] += torque_a[c*rows + n];
-      }
-    }
-    if (b < nlocal) {
-      for (int c = 0; c < 3; c++) {
-        f[b][c] += force[c];
-        torque[b][c] += torque_b[c*rows + n];
-      }
-    }
-    if (evflag) tally_energy_and_virial(a,b,bondlist[n][2],length[n],hist,force);
+  for (int first = 0; first < nbondlist; first += BOND_BLOCK) {
+    const int count = std::min(BOND_BLOCK,nbondlist - first);
+    evaluate_bonds(first,count,nbondlist,&ends_a[0],&ends_b[0],nall,&atom_states[0],&terms[0],
+                   dt,bending_factor,&spring_loads[0],&outcomes[0]);
+    broke_here |= apply_outcomes(first,count);
   }
 
   // broken pairs join the contact model contact_delay steps after the first
@@ -796,6 +792,67 @@ void BondGranBrittle::compute(int eflag, int vflag)
     for (size_t k = 0; k < unjoined.size(); k += 2) join_contact(unjoined[k],unjoined[k+1]);
     unjoined.clear();
   }
+}
+
+/* ----------------------------------------------------------------------
+   the outcomes of the count bonds from entry first on (in the columns of
+   outcomes) reach the atoms, in bond-list order, read member by member (a
+   record assembled from them would be read back in other widths than
+   written, which stalls); a bond that breaks instead breaks.  True when one
+   broke.
+------------------------------------------------------------------------- */
+
+bool BondGranBrittle::apply_outcomes(int first, int count)
+{
+  double **store = neighbor->bondhistlist;
+  int **bondlist = neighbor->bondlist;
+  double **f = atom->f, **torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  const size_t rows = BOND_BLOCK, bond_rows = neighbor->nbondlist;
+  const double *outcome = &outcomes[0];
+  const double *length = &outcome[offsetof(BondOutcome,length)/sizeof(double)*rows];
+  const double *breaking = &outcome[offsetof(BondOutcome,breaks)/sizeof(double)*rows];
+  const double *force_b = &outcome[offsetof(BondOutcome,force_b)/sizeof(double)*rows];
+  const double *torque_a = &outcome[offsetof(BondOutcome,torque_a)/sizeof(double)*rows];
+  const double *torque_b = &outcome[offsetof(BondOutcome,torque_b)/sizeof(double)*rows];
+  const int nsprings = sizeof(SpringLoads)/sizeof(double);
+  bool broke = false;
+  for (int block_row = 0; block_row < count; block_row++) {
+    const int n = first + block_row;
+    double *hist = store[n];
+    if (is_broken(hist)) continue;
+    const int a = ends_a[n], b = ends_b[n];
+    if (!(length[block_row] > 0.0))
+      error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
+    if (breaking[block_row] != 0.0) {
+      break_bond(hist);
+      for (int k = 0; k < nsprings; k++) spring_loads[k*bond_rows + n] = 0.0;
+      unjoined.push_back(a);
+      unjoined.push_back(b);
+      broke = true;
+      continue;
+    }
+    double force[3];
+    for (int c = 0; c < 3; c++) force[c] = force_b[c*rows + block_row];
+    if (a < nlocal) {
+      for (int c = 0; c < 3; c++) {
+        f[a][c] -= force[c];
+        torque[a][c] += torque_a[c*rows + block_row];
+      }
+    }
+    if (b < nlocal) {
+      for (int c = 0; c < 3; c++) {
+        f[b][c] += force[c];
+        torque[b][c] += torque_b[c*rows + block_row];
+      }
+    }
+    if (evflag) {
+      SpringLoads loads;
+      column_get(&spring_loads[0],bond_rows,n,loads);
+      tally_energy_and_virial(a,b,bondlist[n][2],length[block_row],hist[LENGTH0],loads,force);
+    }
+  }
+  return broke;
 }
 
 /* ----------------------------------------------------------------------
@@ -864,6 +921,7 @@ void BondGranBrittle::break_bond(double *hist) const
 void BondGranBrittle::store_to_atoms()
 {
   if (!store_changed) return;
+  springs_to_store();
   int **bondlist = neighbor->bondlist;
   double **store = neighbor->bondhistlist;
   double ***bond_hist = atom->bond_hist;
@@ -891,13 +949,14 @@ void BondGranBrittle::store_to_atoms()
 ------------------------------------------------------------------------- */
 
 void BondGranBrittle::tally_energy_and_virial(int a, int b, int type, double length,
-                                              const double *hist, const double *force_b)
+                                              double length0, const SpringLoads &loads,
+                                              const double *force_b)
 {
   const int nlocal = atom->nlocal;
   const double ends_here = 0.5*((a < nlocal) + (b < nlocal));
   if (eflag_either) {
-    const BondSprings k = springs(type,a,b,hist[LENGTH0]);
-    const double ebond = spring_energy(k,length - hist[LENGTH0],hist,bending_factor);
+    const BondSprings k = springs(type,a,b,length0);
+    const double ebond = spring_energy(k,length - length0,loads,bending_factor);
     if (eflag_global) energy += ends_here*ebond;
     if (eflag_atom) {
       if (a < nlocal) eatom[a] += 0.5*ebond;
@@ -946,7 +1005,8 @@ double BondGranBrittle::elastic_energy() const
     const BondSprings k = springs(type,i1,i2,hist[LENGTH0]);
     const double stretch = sqrt(MathExtra::dot3(d,d)) - hist[LENGTH0];
     // half to each end this processor owns, so a bond across processors counts once
-    energy_here += 0.5*spring_energy(k,stretch,hist,bending_factor)*((i1 < nlocal) + (i2 < nlocal));
+    energy_here += 0.5*spring_energy(k,stretch,stored_loads(hist),bending_factor)
+                   *((i1 < nlocal) + (i2 < nlocal));
   }
   return energy_here;
 }

@@ -28,7 +28,8 @@
    velocities (communicate single vel yes).  While a run goes on the
    histories live in a store with one row per bond-list entry (LIGGGHTS'
    neighbor->bondhistlist, gathered from the atoms at every bond-list
-   build); store_to_atoms writes it back to both atoms' copies.
+   build), the springs' loads in columns beside it; store_to_atoms writes
+   both back to both atoms' copies.
 ------------------------------------------------------------------------- */
 
 #ifdef BOND_CLASS
@@ -87,7 +88,7 @@ class BondGranBrittle : public Bond {
   int contact_delay;       // steps from a break to its pair's first contact
   double dt_critical;      // of the current bond network, set each run
   bool check_pending;      // compute the critical step at the next evaluation
-  bool store_changed;      // the force loop changed the store since the last write-back
+  bool store_changed;      // the force loop changed the springs or the store since the last write-back
   bigint join_step;        // step at whose end the broken pairs join the contact model
   // broken pairs (a, b, a, b, ...) that have not joined yet, as atom indices
   // of the neighbor build unjoined_build
@@ -97,15 +98,22 @@ class BondGranBrittle : public Bond {
   // of each entry of the neighbor's bond list, valid while that list is
   // (terms_build: neighbor build they belong to, -1 = none): its ends, the
   // lower-tag end first, and its constant terms in columns (BondTerms,
-  // terms_rows entries); the force loop's outcomes, in columns (BondOutcome)
+  // terms_rows entries)
   std::vector<int> ends_a, ends_b;
   std::vector<double> terms;
   int terms_rows;
   bigint terms_build;
-  std::vector<double> outcomes;
-  // what the force loop reads of the atoms and of the store, in columns
-  std::vector<double> atom_states, spring_loads;
+  // the springs' loads of each entry, in columns (SpringLoads): loaded from
+  // the store at the build springs_build, then evolved here by the force
+  // loop, and written back to the store only by springs_to_store
+  std::vector<double> spring_loads;
+  bigint springs_build;
+  // what the force loop reads of the atoms, in columns (AtomState); its
+  // outcomes for one block of bonds, in columns (BondOutcome)
+  std::vector<double> atom_states, outcomes;
   void prepare_bonds();
+  void springs_to_store();
+  bool apply_outcomes(int first, int count);
   BondTerms bond_terms(int type, int a, int b, double length0) const;
   BondSprings springs(int type, int i, int j, double length0) const;
   double lever(int i, int j, double length) const;
@@ -116,8 +124,8 @@ class BondGranBrittle : public Bond {
   void break_bond(double *hist) const;
   void join_contact(int a, int b) const;
   void join_in_list(class NeighList *list, int i, int partner_tag) const;
-  void tally_energy_and_virial(int a, int b, int type, double length, const double *hist,
-                               const double *force_b);
+  void tally_energy_and_virial(int a, int b, int type, double length, double length0,
+                               const SpringLoads &loads, const double *force_b);
 };
 
 }

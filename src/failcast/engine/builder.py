@@ -43,6 +43,8 @@ DEB_SRC_LIST = Path("/etc/apt/sources.list.d/failcast-deb-src.sources")
 # calls LZCNT "abm"
 X86_64_V3_FLAGS = {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave",
                    "sse4_1", "sse4_2", "ssse3", "popcnt", "cx16"}
+# and those the x86-64-v4 level adds (AVX-512)
+X86_64_V4_FLAGS = X86_64_V3_FLAGS | {"avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl"}
 
 
 class EngineError(RuntimeError):
@@ -153,8 +155,9 @@ def _sha256_of(paths: list[Path]) -> str:
 def instruction_set() -> str:
     """The ``-march`` level the engine is compiled for.
 
-    x86-64-v3 (AVX2, FMA: the bond loop runs about 1.4x faster) when this CPU
-    has it, else the x86-64 baseline.  A named level, never ``native``: every
+    The highest of x86-64-v4 (AVX-512: twice the vector registers, which the
+    bond loop needs), x86-64-v3 (AVX2, FMA) and the x86-64 baseline that this
+    CPU has.  A named level, never ``native``: every
     machine of one level runs the same instructions and so gets bitwise the
     same results.  ``FAILCAST_ENGINE_MARCH`` overrides the choice, e.g. for a
     cluster whose compute nodes are older than the node that builds.
@@ -168,6 +171,8 @@ def instruction_set() -> str:
         return "x86-64"
     flags = next((line.split(":", 1)[1].split() for line in cpuinfo.splitlines()
                   if line.startswith("flags")), [])
+    if X86_64_V4_FLAGS <= set(flags):
+        return "x86-64-v4"
     return "x86-64-v3" if X86_64_V3_FLAGS <= set(flags) else "x86-64"
 
 
