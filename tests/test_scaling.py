@@ -42,3 +42,23 @@ def test_a_sweep_grows_with_the_cube_of_the_scale_on_one_and_two_ranks(tmp_path,
         assert row["core_us_per_particle_step"] == pytest.approx(row["ranks"] * row["us_per_particle_step"])
     assert rows[0]["parallel_efficiency"] == 1.0 and rows[1]["parallel_efficiency"] > 0
     assert (tmp_path / "scaling.md").read_text().count("\n|") == 6  # header, rule, four rows
+
+
+@pytest.mark.engine
+def test_a_baseline_engine_runs_beside_this_one_at_every_size(tmp_path, liggghts):
+    config = configuration.load(configuration.DEFAULT_CONFIG)
+    # a copy of this engine's binary stands for another build: a real engine,
+    # told apart by its folder
+    other = tmp_path / "other-build" / "liggghts"
+    other.parent.mkdir()
+    other.write_bytes(Path(liggghts).read_bytes())
+    other.chmod(0o755)
+    report = scaling_benchmark(tmp_path / "sweep", config, "rock1", targets=(400,), ranks=(1,),
+                               steps=2000, packer="failcast", baselines=[other])
+    rows = report["rows"]
+    assert [row["engine"] for row in rows] == ["other-build", Path(liggghts).parent.name]
+    assert rows[0]["particles"] == rows[1]["particles"] and rows[0]["bonds"] == rows[1]["bonds"]
+    assert rows[0]["speedup"] == 1.0
+    assert rows[1]["speedup"] == pytest.approx(rows[0]["us_per_particle_step"]
+                                               / rows[1]["us_per_particle_step"])
+    assert "engine other-build:" in report["markdown"]

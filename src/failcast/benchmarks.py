@@ -193,7 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
-                        help="another engine binary to run first, at the cautious settings")
+                        help="another engine binary to run first (repeatable): engine, at the "
+                             "cautious settings; scaling, at every size")
     parser.add_argument("--config", type=Path, default=configuration.DEFAULT_CONFIG,
                         help="packing: the config whose rocks, seed and GenGeo settings are used")
     parser.add_argument("--rock", action="append", default=None,
@@ -224,7 +225,8 @@ def main(argv: list[str] | None = None) -> int:
         config = configuration.load(args.config)
         report = scaling_benchmark(args.folder, config, (args.rock or [config["size_effect"]["rock"]])[0],
                                    args.calibration, tuple(args.particles or TARGET_PARTICLES),
-                                   steps=args.steps, packer=(args.packer or [None])[0])
+                                   steps=args.steps, packer=(args.packer or [None])[0],
+                                   baselines=args.baseline)
     else:
         report = packing_benchmark(args.folder, configuration.load(args.config), args.seed,
                                    args.rock, tuple(args.packer or PACKERS))

@@ -20,6 +20,11 @@ rank count the table gives:
   the particle count, and its slope between sizes (what one more particle
   costs, without the ranks' fixed share); and LIGGGHTS' own count of its
   arrays per processor.
+
+With ``baselines`` (other engine binaries) every size runs on each of them
+first, then on this engine, one after the other: their ``speedup`` against
+the first engine at the same size and rank count is measured side by side,
+which the machine's drifting speed allows for only over minutes.
 """
 
 from __future__ import annotations
@@ -135,7 +140,8 @@ def timed_steps(folder: Path, data_file: Path, sample, micro, loading, ranks: in
 
 def scaling_benchmark(folder: Path, config: dict, rock: str, calibration: Path | None = None,
                       targets: Sequence[int] = TARGET_PARTICLES, ranks: Sequence[int] = RANKS,
-                      steps: int = STEPS, packer: str | None = None) -> dict:
+                      steps: int = STEPS, packer: str | None = None,
+                      baselines: Sequence[Path] = ()) -> dict:
     """Pack the rock at the scales that give ``targets`` particles and time
     ``steps`` steps of each on every rank count of ``ranks``.
 
@@ -158,12 +164,14 @@ def scaling_benchmark(folder: Path, config: dict, rock: str, calibration: Path |
         Steps per run (the loading's step cap).
     packer : str, optional
         The packer; by default the config's ``sample.packer``.
+    baselines : sequence of Path
+        Other engine binaries, each run before this engine at every size.
     """
     folder = Path(folder)
     rock_config = config["rocks"][rock]
     sample_settings = {**config["sample"], **({"packer": packer} if packer else {})}
     micro = rock_micro(rock_config, calibration)
-    binary = engine.binary_path()
+    binaries = [Path(binary) for binary in baselines] + [engine.binary_path()]
 
     def parameters(scale: float):
         return run_parameters(scaled_geometry(rock_config["geometry"], scale), sample_settings,
@@ -181,30 +189,36 @@ def scaling_benchmark(folder: Path, config: dict, rock: str, calibration: Path |
         scale = round((target / unit_particles) ** (1 / 3), 3)
         data_file = packed(scale)
         sample, micro_parameters, loading = parameters(scale)
-        baseline = None
-        for rank_count in ranks:
-            row = {"target": target, "scale": scale,
-                   **timed_steps(folder / "runs" / f"scale{scale_label(scale)}_ranks{rank_count}",
-                                 data_file, sample, micro_parameters, loading, rank_count, binary)}
-            baseline = baseline or row
-            row["parallel_efficiency"] = (baseline["us_per_particle_step"]
-                                          / (row["ranks"] / baseline["ranks"]
-                                             * row["us_per_particle_step"]))
-            rows.append(row)
+        first_engine = {}
+        for index, binary in enumerate(binaries):
+            baseline = None
+            for rank_count in ranks:
+                run = folder / "runs" / f"scale{scale_label(scale)}_ranks{rank_count}_engine{index}"
+                row = {"target": target, "scale": scale, "engine": binary.parent.name,
+                       **timed_steps(run, data_file, sample, micro_parameters, loading, rank_count,
+                                     binary)}
+                baseline = baseline or row
+                row["parallel_efficiency"] = (baseline["us_per_particle_step"]
+                                              / (row["ranks"] / baseline["ranks"]
+                                                 * row["us_per_particle_step"]))
+                first = first_engine.setdefault(rank_count, row)
+                row["speedup"] = first["us_per_particle_step"] / row["us_per_particle_step"]
+                rows.append(row)
     table = pd.DataFrame(rows)
     # the ranks' fixed share (libraries, MPI buffers) dominates small samples:
     # what one more particle costs is the slope between sizes
-    table["marginal_bytes_per_particle"] = (
-        table.sort_values("particles").groupby("ranks")["peak_resident_MiB"].diff() * MEBIBYTE
-        / table.sort_values("particles").groupby("ranks")["particles"].diff())
+    by_size = table.sort_values("particles").groupby(["engine", "ranks"])
+    table["marginal_bytes_per_particle"] = (by_size["peak_resident_MiB"].diff() * MEBIBYTE
+                                            / by_size["particles"].diff())
     write_text(folder / "scaling.csv", table.to_csv(index=False))
     shown = table.round({"us_per_particle_step": 3, "core_us_per_particle_step": 3,
                          "peak_resident_MiB": 1, "bytes_per_particle": 0,
                          "liggghts_MiB_per_processor": 1, "parallel_efficiency": 3,
-                         "marginal_bytes_per_particle": 0})
+                         "speedup": 3, "marginal_bytes_per_particle": 0})
     micro_source = f"micro-parameters of {calibration}" if calibration else "the config's micro-parameters"
     markdown = (f"# Cost and memory against size: {rock} ({micro_source}, "
                 f"{sample_settings['packer']} packing), {steps} steps at the study's loading\n\n"
-                f"{shown.to_markdown(index=False)}\n\nengine: {binary}\n")
+                f"{shown.to_markdown(index=False)}\n\n"
+                + "".join(f"engine {binary.parent.name}: {binary}\n" for binary in binaries))
     write_text(folder / "scaling.md", markdown)
     return {"rows": rows, "markdown": markdown}
