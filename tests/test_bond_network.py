@@ -137,6 +137,30 @@ run 2000
     assert (np.abs(a - b) / scale).to_numpy().max() < 1e-9
 
 
+def test_a_run_split_in_three_continues_as_one_run(tmp_path, liggghts):
+    """The bonds' spring loads, which the bond style keeps apart from the atoms
+    between neighbor builds, survive the ends and setups of runs: an elastic
+    cluster's trajectory does not see where a run was split."""
+    write_cluster(tmp_path)
+    dt = 0.1 * critical_step(tmp_path)
+    dumps = {}
+    for name, runs in (("whole", "run 1500\n"), ("split", "run 100\nrun 200\nrun 1200\n")):
+        deck = tmp_path / f"in.{name}"
+        deck.write_text(cluster_deck(1e12, 100, f"""\
+timestep {dt!r}
+run 0
+displace_atoms all random 2e-7 2e-7 2e-7 15485863
+dump state all custom 1500 {name}.dump id x y z vx vy vz omegax omegay omegaz
+dump_modify state sort id format "%d %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e"
+{runs}"""))
+        thermo = read_thermo(run_deck(deck))
+        # the springs hold most of the energy at the splits: losing their loads would show
+        assert (thermo["bb[5]"] > 0.1 * (thermo["KinEng"] + thermo["erot"])).all(), name
+        dumps[name] = read_dump_frames(tmp_path / f"{name}.dump")[1500]
+    scale = dumps["whole"].abs().max()
+    assert (np.abs(dumps["whole"] - dumps["split"]) / scale).to_numpy().max() < 1e-9
+
+
 @pytest.fixture(scope="module")
 def compressed_cylinder(tmp_path_factory, liggghts):
     return run_compression(tmp_path_factory.mktemp("serial"), SMALL_CYLINDER, SMALL_ROCK,
