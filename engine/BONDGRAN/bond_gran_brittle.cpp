@@ -155,13 +155,18 @@ inline double spring_energy(const BondSprings &k, double stretch, const SpringLo
          + 0.5*bending_factor*MathExtra::dot3(loads.bend,loads.bend)/k.bend;
 }
 
-/* The spring loads in a store row: SHEAR, TWIST and BEND follow each other,
-   as the members of SpringLoads do. */
+/* The spring loads in a store row, read and written: SHEAR, TWIST and BEND
+   follow each other, as the members of SpringLoads do. */
 inline SpringLoads stored_loads(const double *hist)
 {
   SpringLoads loads;
   memcpy(&loads,&hist[SHEAR],sizeof(SpringLoads));
   return loads;
+}
+
+inline void store_loads(double *hist, const SpringLoads &loads)
+{
+  memcpy(&hist[SHEAR],&loads,sizeof(SpringLoads));
 }
 
 /* The unit vector from a to b and the centre distance; the axis is not
@@ -603,6 +608,7 @@ void BondGranBrittle::prepare_bonds()
   ends_a.resize(nbondlist);
   ends_b.resize(nbondlist);
   terms.assign((size_t) nbondlist*sizeof(BondTerms)/sizeof(double),0.0);
+  spring_loads.assign((size_t) nbondlist*sizeof(SpringLoads)/sizeof(double),0.0);
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
     const int a = tag[i1] < tag[i2] ? i1 : i2;
@@ -619,10 +625,8 @@ void BondGranBrittle::prepare_bonds()
       hist[LENGTH0] = sqrt(MathExtra::dot3(d,d));
     }
     column_put(&terms[0],nbondlist,n,bond_terms(type,a,b,hist[LENGTH0]));
+    column_put(&spring_loads[0],nbondlist,n,stored_loads(hist));
   }
-  spring_loads.resize((size_t) nbondlist*sizeof(SpringLoads)/sizeof(double));
-  for (int n = 0; n < nbondlist; n++)
-    column_put(&spring_loads[0],nbondlist,n,stored_loads(store[n]));
   terms_rows = nbondlist;
   terms_build = springs_build = neighbor->ncalls;
 }
@@ -637,13 +641,12 @@ void BondGranBrittle::springs_to_store()
   if (springs_build != neighbor->ncalls)
     error->one(FLERR,UNWRITTEN_LOADS);
   double **store = neighbor->bondhistlist;
-  const size_t rows = neighbor->nbondlist;
-  const int nsprings = sizeof(SpringLoads)/sizeof(double);
-  for (size_t n = 0; n < rows; n++) {
-    double *hist = store[n];
-    if (is_broken(hist)) continue;
-    // SHEAR, TWIST and BEND follow each other, as in SpringLoads
-    for (int k = 0; k < nsprings; k++) hist[SHEAR+k] = spring_loads[k*rows + n];
+  const int rows = neighbor->nbondlist;
+  for (int n = 0; n < rows; n++) {
+    if (is_broken(store[n])) continue;
+    SpringLoads loads;
+    column_get(&spring_loads[0],rows,n,loads);
+    store_loads(store[n],loads);
   }
 }
 
@@ -815,7 +818,6 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
   const double *force_b = &outcome[offsetof(BondOutcome,force_b)/sizeof(double)*rows];
   const double *torque_a = &outcome[offsetof(BondOutcome,torque_a)/sizeof(double)*rows];
   const double *torque_b = &outcome[offsetof(BondOutcome,torque_b)/sizeof(double)*rows];
-  const int nsprings = sizeof(SpringLoads)/sizeof(double);
   bool broke = false;
   for (int block_row = 0; block_row < count; block_row++) {
     const int n = first + block_row;
@@ -826,7 +828,7 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
       error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
     if (breaking[block_row] != 0.0) {
       break_bond(hist);
-      for (int k = 0; k < nsprings; k++) spring_loads[k*bond_rows + n] = 0.0;
+      column_put(&spring_loads[0],bond_rows,n,SpringLoads());
       unjoined.push_back(a);
       unjoined.push_back(b);
       broke = true;

@@ -191,15 +191,15 @@ def scaling_benchmark(folder: Path, config: dict, rock: str, calibration: Path |
         sample, micro_parameters, loading = parameters(scale)
         first_engine = {}
         for index, binary in enumerate(binaries):
-            baseline = None
+            first_rank = None
             for rank_count in ranks:
                 run = folder / "runs" / f"scale{scale_label(scale)}_ranks{rank_count}_engine{index}"
                 row = {"target": target, "scale": scale, "engine": binary.parent.name,
                        **timed_steps(run, data_file, sample, micro_parameters, loading, rank_count,
                                      binary)}
-                baseline = baseline or row
-                row["parallel_efficiency"] = (baseline["us_per_particle_step"]
-                                              / (row["ranks"] / baseline["ranks"]
+                first_rank = first_rank or row
+                row["parallel_efficiency"] = (first_rank["us_per_particle_step"]
+                                              / (row["ranks"] / first_rank["ranks"]
                                                  * row["us_per_particle_step"]))
                 first = first_engine.setdefault(rank_count, row)
                 row["speedup"] = first["us_per_particle_step"] / row["us_per_particle_step"]

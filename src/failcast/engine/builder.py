@@ -158,8 +158,9 @@ def instruction_set() -> str:
     The highest of x86-64-v4 (AVX-512: the bond loop runs up to 1.4x faster),
     x86-64-v3 (AVX2, FMA) and the x86-64 baseline that this CPU has.  A named
     level, never ``native``: every machine of one level runs the same
-    instructions and so gets bitwise the same results.  ``FAILCAST_ENGINE_MARCH`` overrides the choice, e.g. for a
-    cluster whose compute nodes are older than the node that builds.
+    instructions and so gets bitwise the same results.  ``FAILCAST_ENGINE_MARCH``
+    overrides the choice, e.g. for a cluster whose compute nodes are older than
+    the node that builds.
     """
     chosen = os.environ.get("FAILCAST_ENGINE_MARCH")
     if chosen:
