@@ -122,7 +122,7 @@ loading:
   dt_safety: 1.0     # runs stayed stable to 1.4x the critical estimate, broke down at 2x
   checkpoint_every: 1000
   skin_fraction: 0.5 # neighbor skin / r_min
-  contact_delay: 10  # steps from a break to its pair's contact (one rebuild per burst)
+  contact_delay: 1   # steps from a break to its pair's contact: the next one, as in ESyS-Particle
   stop_fraction: 0.6
   bond_damping: 0.05
 
@@ -148,7 +148,7 @@ benchmark:
     dt_fraction: [0.35, 0.5, 1.0]
     platen_speed: [0.05, 0.2]
     skin_fraction: [0.2, 1.0]
-    contact_delay: [1, 50]
+    contact_delay: [10, 50]
     checkpoint_every: [500, 2000]
     radius_scale: [0.8, 1.25]
     sort_every: [0, 100]  # round-off twins of the study's settings: the features' noise floor

@@ -40,7 +40,7 @@ benchmark:
     dt_fraction: [0.5]
     platen_speed: [0.2]
     skin_fraction: [1.0]
-    contact_delay: [1]
+    contact_delay: [10]
     checkpoint_every: [100]
     radius_scale: [0.8]
     sort_every: [0]

@@ -179,7 +179,7 @@ properties:
       checkpoint_every: {type: integer, minimum: 1, default: 1000, description: "steps between checkpoint rows"}
       window_samples: {type: integer, minimum: 1, default: 100, description: "samples per checkpoint interval of the window statistics (the memory features, fix ave/time in the deck); every step when it does not divide checkpoint_every"}
       skin_fraction: {type: number, exclusiveMinimum: 0, default: 0.5, description: "neighbor skin as a fraction of r_min"}
-      contact_delay: {type: integer, minimum: 1, default: 10, description: "steps from a bond's break to the neighbor rebuild that gives its pair contact"}
+      contact_delay: {type: integer, minimum: 1, default: 1, description: "steps from the first of a burst of bond breaks until the broken pairs join the contact model (1: at the next step, as in ESyS-Particle)"}
       sort_every: {type: integer, minimum: 0, default: 1000, description: "steps between LIGGGHTS' spatial sorts of the atoms in memory (0: never); a cache optimisation from about 10k particles that changes results by round-off only"}
       stop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "stop once the stress falls below this fraction of its peak"}
       min_stop_strain: {type: number, minimum: 0, default: 0.0, description: "... and only once the axial strain exceeds this"}
