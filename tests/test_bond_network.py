@@ -161,6 +161,35 @@ dump_modify state sort id format "%d %.16e %.16e %.16e %.16e %.16e %.16e %.16e %
     assert (np.abs(dumps["whole"] - dumps["split"]) / scale).to_numpy().max() < 1e-9
 
 
+def test_runs_chained_without_setup_continue_as_one_run_through_breaks(tmp_path, liggghts):
+    """The compression deck chains its checkpoint intervals as runs with `pre no`:
+    those boundaries must be invisible, breaks and contacts included.  (A run's
+    setup, `pre yes`, evaluates the forces once more at its first step, where a
+    pair whose bond broke in the step before already touches: a step earlier
+    than in an unbroken run, so such a split is not bitwise free.)"""
+    write_cluster(tmp_path)
+    dt = 0.1 * critical_step(tmp_path)
+    dumps, breaks = {}, {}
+    for name, runs in (("whole", "run 1500\n"),
+                       ("chained", "run 100\nrun 200 pre no post no\nrun 1200 pre no post no\n")):
+        deck = tmp_path / f"in.{name}"
+        deck.write_text(cluster_deck(3.0e6, 100, f"""\
+timestep {dt!r}
+run 0
+displace_atoms all random 1e-6 1e-6 1e-6 15485863
+dump state all custom 1500 {name}.dump id x y z vx vy vz omegax omegay omegaz
+dump_modify state sort id format "%d %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e"
+{runs}"""))
+        thermo = read_thermo(run_deck(deck)).drop_duplicates("Step").set_index("Step")
+        breaks[name] = thermo["bb[1]"]
+        dumps[name] = read_dump_frames(tmp_path / f"{name}.dump")[1500]
+    # bonds break before, across and after both boundaries (steps 100 and 300)
+    broken = breaks["whole"]
+    assert 0 < broken[100] < broken[300] < broken[1500]
+    assert breaks["chained"].equals(broken)
+    assert dumps["chained"].equals(dumps["whole"])
+
+
 @pytest.fixture(scope="module")
 def compressed_cylinder(tmp_path_factory, liggghts):
     return run_compression(tmp_path_factory.mktemp("serial"), SMALL_CYLINDER, SMALL_ROCK,
