@@ -118,7 +118,7 @@ sample:
 loading:
   platen_speed: 0.1
   ramp_steps: 2000
-  dt_fraction: 0.7   # the benchmark's recommendation (results/benchmark/recommended.json)
+  dt_fraction: 0.7   # 1.0 is faster but not robustly within the 2 % tolerance (README, "Run time against error")
   dt_safety: 1.0     # runs stayed stable to 1.4x the critical estimate, broke down at 2x
   checkpoint_every: 1000
   skin_fraction: 0.5 # neighbor skin / r_min
@@ -133,7 +133,7 @@ learning:
   seed: 0
   shap_samples: 1000
   repeats: 10             # seeded 80/20 splits: mean ± std of the test-set scores
-  failure: stress_below_90  # chosen with results/paper/tables/failure_definitions.md (README)
+  failure: stress_below_80  # the rule of results/paper/tables/failure_definitions.md picks it (README)
   rows: until_failure     # the paper predicts until failure
   coverage: 0.9           # nominal coverage of the prediction intervals
 

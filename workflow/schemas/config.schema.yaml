@@ -210,7 +210,7 @@ properties:
       seed: {type: integer, minimum: 0, default: 0, description: "seed of splits and forests"}
       shap_samples: {type: integer, minimum: 1, default: 1000, description: "checkpoints explained by SHAP"}
       repeats: {type: integer, minimum: 2, default: 10, description: "seeded 80/20 splits whose test-set scores give mean and standard deviation"}
-      failure: {type: string, enum: [stress_below_90, stress_below_80, peak, largest_drop, most_breaks], default: stress_below_90, description: "what the time of the main crack is (failcast.macro.FAILURE_DEFINITIONS)"}
+      failure: {type: string, enum: [stress_below_90, stress_below_80, peak, largest_drop, most_breaks], default: stress_below_80, description: "what the time of the main crack is (failcast.macro.FAILURE_DEFINITIONS)"}
       rows: {type: string, enum: [until_failure, all], default: until_failure, description: "which checkpoints enter training and test-set scores"}
       coverage: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "nominal coverage of the split-conformal prediction intervals"}
   benchmark:
