@@ -56,6 +56,15 @@ def test_keeps_the_study_value_unless_another_is_faster_on_every_packing():
     assert recommend(consistently_faster, tolerance=0.02)["contact_delay"]["value"] == 50
 
 
+def test_a_knob_none_of_whose_values_passes_gets_no_recommendation():
+    # not even the study's own value: the sweep says nothing safe about the knob
+    table = sweep_table()
+    table.loc[table.knob == "skin_fraction", "ucs_error"] = 0.08
+    chosen = recommend(table, tolerance=0.02)
+    assert "skin_fraction" not in chosen
+    assert {"dt_fraction", "contact_delay"} <= set(chosen)
+
+
 def test_the_feature_floor_is_what_round_off_alone_gives():
     # dt 1.4 is twice as fast and within tolerance; its features, 0.80 from the
     # reference, drift past the study's own 0.60 ...

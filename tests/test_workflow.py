@@ -29,6 +29,7 @@ from snakemake.utils import update_config
 
 from failcast.dataset import ROCK_DESCRIPTORS
 from failcast.quantities import FEATURE_SETS
+from failcast.tradeoff import recommend
 from smoke_outputs import DESIGNS, assert_every_output_written
 
 REPO = Path(__file__).resolve().parents[1]
@@ -326,11 +327,12 @@ def test_the_tradeoff_target_writes_its_table_plot_and_recommendation(smoke):
     assert (references.feature_error == 0).all() and (references.rate_feature_error > 0).all()
     pareto = smoke / "results/benchmark/pareto.png"
     assert pareto.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the recommendation is the rule (tests/test_tradeoff.py) applied to this table; 58
+    # particles are too few for any value to hold the 2 % tolerance reliably, so which
+    # knobs get one is left open
     recommended = json.loads((smoke / "results/benchmark/recommended.json").read_text())
-    assert set(recommended["recommended"]) == {"dt_fraction", "skin_fraction", "contact_delay",
-                                                "sort_every"}
-    for knob, choice in recommended["recommended"].items():
-        assert choice["value"] in set(table[table.knob == knob].value)
+    assert recommended["recommended"] == recommend(table, recommended["tolerance"])
+    assert set(recommended["study_uses"]) == set(recommended["recommended"])
     # the round-off twins, per packing and feature, against the study's settings
     twins = pd.read_csv(smoke / "results/benchmark/round_off.csv")
     assert set(twins.point) == {f"sort_every__{v}" for v in settings["knobs"]["sort_every"]}
