@@ -137,28 +137,35 @@ run 2000
     assert (np.abs(a - b) / scale).to_numpy().max() < 1e-9
 
 
+def run_whole_and_split(folder, cohesion, displacement, split):
+    """The cluster displaced at random, then run 1500 steps at once and as the
+    runs of ``split``: each one's thermo table and its atoms' state at step 1500."""
+    write_cluster(folder)
+    dt = 0.1 * critical_step(folder)
+    outcome = {}
+    for name, runs in (("whole", "run 1500\n"), ("split", split)):
+        deck = folder / f"in.{name}"
+        deck.write_text(cluster_deck(cohesion, 100, f"""\
+timestep {dt!r}
+run 0
+displace_atoms all random {displacement} {displacement} {displacement} 15485863
+dump state all custom 1500 {name}.dump id x y z vx vy vz omegax omegay omegaz
+dump_modify state sort id format "%d %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e"
+{runs}"""))
+        outcome[name] = (read_thermo(run_deck(deck)), read_dump_frames(folder / f"{name}.dump")[1500])
+    return outcome
+
+
 def test_a_run_split_in_three_continues_as_one_run(tmp_path, liggghts):
     """The bonds' spring loads, which the bond style keeps apart from the atoms
     between neighbor builds, survive the ends and setups of runs: an elastic
     cluster's trajectory does not see where a run was split."""
-    write_cluster(tmp_path)
-    dt = 0.1 * critical_step(tmp_path)
-    dumps = {}
-    for name, runs in (("whole", "run 1500\n"), ("split", "run 100\nrun 200\nrun 1200\n")):
-        deck = tmp_path / f"in.{name}"
-        deck.write_text(cluster_deck(1e12, 100, f"""\
-timestep {dt!r}
-run 0
-displace_atoms all random 2e-7 2e-7 2e-7 15485863
-dump state all custom 1500 {name}.dump id x y z vx vy vz omegax omegay omegaz
-dump_modify state sort id format "%d %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e"
-{runs}"""))
-        thermo = read_thermo(run_deck(deck))
+    outcome = run_whole_and_split(tmp_path, 1e12, 2e-7, "run 100\nrun 200\nrun 1200\n")
+    for name, (thermo, _) in outcome.items():
         # the springs hold most of the energy at the splits: losing their loads would show
         assert (thermo["bb[5]"] > 0.1 * (thermo["KinEng"] + thermo["erot"])).all(), name
-        dumps[name] = read_dump_frames(tmp_path / f"{name}.dump")[1500]
-    scale = dumps["whole"].abs().max()
-    assert (np.abs(dumps["whole"] - dumps["split"]) / scale).to_numpy().max() < 1e-9
+    whole, split = outcome["whole"][1], outcome["split"][1]
+    assert (np.abs(whole - split) / whole.abs().max()).to_numpy().max() < 1e-9
 
 
 def test_runs_chained_without_setup_continue_as_one_run_through_breaks(tmp_path, liggghts):
@@ -167,27 +174,15 @@ def test_runs_chained_without_setup_continue_as_one_run_through_breaks(tmp_path,
     setup, `pre yes`, evaluates the forces once more at its first step, where a
     pair whose bond broke in the step before already touches: a step earlier
     than in an unbroken run, so such a split is not bitwise free.)"""
-    write_cluster(tmp_path)
-    dt = 0.1 * critical_step(tmp_path)
-    dumps, breaks = {}, {}
-    for name, runs in (("whole", "run 1500\n"),
-                       ("chained", "run 100\nrun 200 pre no post no\nrun 1200 pre no post no\n")):
-        deck = tmp_path / f"in.{name}"
-        deck.write_text(cluster_deck(3.0e6, 100, f"""\
-timestep {dt!r}
-run 0
-displace_atoms all random 1e-6 1e-6 1e-6 15485863
-dump state all custom 1500 {name}.dump id x y z vx vy vz omegax omegay omegaz
-dump_modify state sort id format "%d %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e %.16e"
-{runs}"""))
-        thermo = read_thermo(run_deck(deck)).drop_duplicates("Step").set_index("Step")
-        breaks[name] = thermo["bb[1]"]
-        dumps[name] = read_dump_frames(tmp_path / f"{name}.dump")[1500]
+    outcome = run_whole_and_split(tmp_path, 3.0e6, 1e-6,
+                                  "run 100\nrun 200 pre no post no\nrun 1200 pre no post no\n")
+    breaks = {name: thermo.drop_duplicates("Step").set_index("Step")["bb[1]"]
+              for name, (thermo, _) in outcome.items()}
     # bonds break before, across and after both boundaries (steps 100 and 300)
     broken = breaks["whole"]
     assert 0 < broken[100] < broken[300] < broken[1500]
-    assert breaks["chained"].equals(broken)
-    assert dumps["chained"].equals(dumps["whole"])
+    assert breaks["split"].equals(broken)
+    assert outcome["split"][1].equals(outcome["whole"][1])
 
 
 @pytest.fixture(scope="module")
