@@ -87,7 +87,6 @@ CAUTIOUS_SETTINGS = Loading(dt_fraction=0.5, contact_delay=1, contact_model="her
 SETTINGS_STEPS = [
     ("cautious settings (dt 0.5 x critical, contact_delay 1, Hertz contact)", CAUTIOUS_SETTINGS),
     ("time step 0.7 x critical", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7)),
-    ("contact_delay 10", dataclasses.replace(CAUTIOUS_SETTINGS, dt_fraction=0.7, contact_delay=10)),
     ("study settings (also the linear contact)", Loading()),
 ]
 
