@@ -607,6 +607,7 @@ void BondGranBrittle::prepare_bonds()
     error->one(FLERR,UNWRITTEN_LOADS);
   ends_a.resize(nbondlist);
   ends_b.resize(nbondlist);
+  intact.assign(nbondlist,0);
   terms.assign((size_t) nbondlist*sizeof(BondTerms)/sizeof(double),0.0);
   spring_loads.assign((size_t) nbondlist*sizeof(SpringLoads)/sizeof(double),0.0);
   for (int n = 0; n < nbondlist; n++) {
@@ -617,6 +618,7 @@ void BondGranBrittle::prepare_bonds()
     ends_b[n] = b;
     double *hist = store[n];
     if (is_broken(hist)) continue;
+    intact[n] = 1;
     if (hist[STATE] == UNSET) {
       double d[3];
       MathExtra::sub3(x[b],x[a],d);
@@ -809,8 +811,15 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
 {
   double **store = neighbor->bondhistlist;
   int **bondlist = neighbor->bondlist;
-  double **f = atom->f, **torque = atom->torque;
+  // the per-atom arrays are contiguous rows of 3 (memory->create): indexed
+  // from their first row, an update needs no row pointer
+  double *f = atom->f[0], *torque = atom->torque[0];
   const int nlocal = atom->nlocal;
+  // in locals: the loop's calls (a break, an error) keep the compiler from
+  // holding members in registers
+  const int *end_a = &ends_a[0], *end_b = &ends_b[0];
+  unsigned char *bond_intact = &intact[0];
+  const bool tally = evflag;
   const size_t rows = BOND_BLOCK, bond_rows = neighbor->nbondlist;
   const double *outcome = &outcomes[0];
   const double *length = &outcome[offsetof(BondOutcome,length)/sizeof(double)*rows];
@@ -821,13 +830,13 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
   bool broke = false;
   for (int block_row = 0; block_row < count; block_row++) {
     const int n = first + block_row;
-    double *hist = store[n];
-    if (is_broken(hist)) continue;
-    const int a = ends_a[n], b = ends_b[n];
+    if (!bond_intact[n]) continue;
+    const int a = end_a[n], b = end_b[n];
     if (!(length[block_row] > 0.0))
       error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
     if (breaking[block_row] != 0.0) {
-      break_bond(hist);
+      break_bond(store[n]);
+      bond_intact[n] = 0;
       column_put(&spring_loads[0],bond_rows,n,SpringLoads());
       unjoined.push_back(a);
       unjoined.push_back(b);
@@ -838,20 +847,20 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
     for (int c = 0; c < 3; c++) force[c] = force_b[c*rows + block_row];
     if (a < nlocal) {
       for (int c = 0; c < 3; c++) {
-        f[a][c] -= force[c];
-        torque[a][c] += torque_a[c*rows + block_row];
+        f[3*a + c] -= force[c];
+        torque[3*a + c] += torque_a[c*rows + block_row];
       }
     }
     if (b < nlocal) {
       for (int c = 0; c < 3; c++) {
-        f[b][c] += force[c];
-        torque[b][c] += torque_b[c*rows + block_row];
+        f[3*b + c] += force[c];
+        torque[3*b + c] += torque_b[c*rows + block_row];
       }
     }
-    if (evflag) {
+    if (tally) {
       SpringLoads loads;
       column_get(&spring_loads[0],bond_rows,n,loads);
-      tally_energy_and_virial(a,b,bondlist[n][2],length[block_row],hist[LENGTH0],loads,force);
+      tally_energy_and_virial(a,b,bondlist[n][2],length[block_row],store[n][LENGTH0],loads,force);
     }
   }
   return broke;

@@ -100,6 +100,8 @@ class BondGranBrittle : public Bond {
   // lower-tag end first, and its constant terms in columns (BondTerms,
   // terms_rows entries)
   std::vector<int> ends_a, ends_b;
+  // 1 while the entry's bond is intact: the store's state, in list order
+  std::vector<unsigned char> intact;
   std::vector<double> terms;
   int terms_rows;
   bigint terms_build;

@@ -7,7 +7,10 @@ build time.  It runs the same sample side by side at cautious settings
 (time step 0.5 x critical, a broken pair's contact on the step after its break), with
 one change at a time up to the study's, and with ``--baseline BINARY``
 (repeatable) first on other engine builds at the cautious settings, so
-every speed-up is a ratio measured in one invocation.
+every speed-up is a ratio measured in one invocation.  With ``--side-by-side
+ROUNDS`` each baseline also runs beside this engine, both at the same time on
+a core each, swapping cores every round: where the machine's speed drifts
+between runs, the two runs of a round still see the same machine.
 
 ``failcast-bench window`` runs the dense cylinder at the study's settings
 twice in one invocation, its window statistics (the ``memory`` features)
@@ -35,7 +38,10 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
+import statistics
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from failcast import config as configuration
@@ -98,8 +104,16 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
     from the operating system's account of finished child processes): on a
     shared machine wall times follow the load, CPU times far less."""
     cpu_before = _children_cpu_seconds()
-    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary)
+    run = loop_costs(folder, loading, binary)
     cpu_seconds = _children_cpu_seconds() - cpu_before
+    run["cpu_us_per_particle_step"] = round(1e6 * cpu_seconds / run.pop("particle_steps"), 4)
+    return run
+
+
+def loop_costs(folder: Path, loading: Loading, binary: Path | None) -> dict:
+    """One compression of the dense cylinder: its loop timers' cost per
+    particle-step before and after the peak, and its result."""
+    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary)
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]
     before = [s for s in segments if s["end_step"] <= peak]
@@ -112,8 +126,7 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
         "wall_time_s": round(result.summary["wall_time"], 2),
         "us_per_particle_step_before_peak": round(cost_per_particle_step(before), 4),
         "us_per_particle_step_after_peak": round(cost_per_particle_step(after), 4),
-        "cpu_us_per_particle_step": round(1e6 * cpu_seconds / sum(s["steps"] * s["atoms"]
-                                                                for s in segments), 4),
+        "particle_steps": sum(s["steps"] * s["atoms"] for s in segments),
         "youngs_modulus_GPa": round(result.summary["youngs_modulus"] / 1e9, 3),
         "ucs_MPa": round(result.summary["ucs"] / 1e6, 2),
     }
@@ -126,7 +139,41 @@ def _children_cpu_seconds() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
+def side_by_side(folder: Path, baseline: Path, rounds: int) -> dict:
+    """``baseline`` and this engine at the cautious settings, run at the same
+    time, each pinned to a core of its own (the cores swapped every round),
+    ``rounds`` times: per round both costs before and after the peak and
+    their ratios (baseline over this engine), and the ratios' range."""
+    cores = sorted(os.sched_getaffinity(0))[:2]
+    if len(cores) < 2:
+        raise ValueError("side-by-side runs need 2 cores; this process may use "
+                         f"{len(cores)}")
+
+    def pinned(run_folder: Path, binary: Path | None, core: int) -> dict:
+        # the affinity of this thread, which the engine's process inherits
+        os.sched_setaffinity(0, {core})
+        return loop_costs(run_folder, CAUTIOUS_SETTINGS, binary)
+
+    per_round = []
+    for number in range(rounds):
+        cores_now = cores if number % 2 == 0 else cores[::-1]
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            theirs = pool.submit(pinned, folder / f"round{number}_baseline", baseline, cores_now[0])
+            ours = pool.submit(pinned, folder / f"round{number}_this", None, cores_now[1])
+            theirs, ours = theirs.result(), ours.result()
+        row = {"baseline_core": cores_now[0], "this_core": cores_now[1]}
+        for phase in ("before_peak", "after_peak"):
+            key = f"us_per_particle_step_{phase}"
+            row[f"baseline_{key}"], row[f"this_{key}"] = theirs[key], ours[key]
+            row[f"speedup_{phase}"] = round(theirs[key] / ours[key], 3)
+        per_round.append(row)
+    summary = {f"speedup_{phase}_{name}": round(reduce([r[f"speedup_{phase}"] for r in per_round]), 3)
+               for phase in ("before_peak", "after_peak")
+               for name, reduce in (("min", min), ("median", statistics.median), ("max", max))}
+    return {"baseline": str(baseline), "rounds": per_round, **summary}
+
+
+def engine_benchmark(folder: Path, baselines: list[Path] = (), side_by_side_rounds: int = 0) -> dict:
     variants = [(f"baseline {binary}, cautious settings", CAUTIOUS_SETTINGS, binary)
                 for binary in baselines]
     variants += [(f"this engine, {name}", loading, None) for name, loading in SETTINGS_STEPS]
@@ -139,8 +186,10 @@ def engine_benchmark(folder: Path, baselines: list[Path] = ()) -> dict:
         for phase in ("before_peak", "after_peak"):
             key = f"us_per_particle_step_{phase}"
             run[f"speedup_per_particle_step_{phase}"] = round(first[key] / run[key], 3)
+    beside = [side_by_side(folder / f"side_by_side{index}", binary, side_by_side_rounds)
+              for index, binary in enumerate(baselines)] if side_by_side_rounds else []
     build_record = engine.binary_path().parent / "build.json"
-    return {"runs": runs,
+    return {"runs": runs, "side_by_side": beside,
             "engine_build": json.loads(build_record.read_text()) if build_record.exists() else None}
 
 
@@ -194,6 +243,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--baseline", type=Path, action="append", default=[],
                         help="another engine binary to run first (repeatable): engine, at the "
                              "cautious settings; scaling, at every size")
+    parser.add_argument("--side-by-side", type=int, default=0, metavar="ROUNDS",
+                        help="engine: also run each baseline and this engine at the same time, "
+                             "a core each, ROUNDS times (the cores swapped every round)")
     parser.add_argument("--config", type=Path, default=configuration.DEFAULT_CONFIG,
                         help="packing: the config whose rocks, seed and GenGeo settings are used")
     parser.add_argument("--rock", action="append", default=None,
@@ -215,7 +267,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":
-        report = engine_benchmark(args.folder, args.baseline)
+        report = engine_benchmark(args.folder, args.baseline, args.side_by_side)
     elif args.benchmark == "window":
         report = window_benchmark(args.folder)
     elif args.benchmark == "stability":

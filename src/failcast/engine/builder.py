@@ -130,6 +130,30 @@ SOURCE_PATCHES = [
         "#define BUFEXTRA (1000 + comm->maxexchange_atom) // room for the largest atom (BONDGRAN)",
         "atoms with many bonds outgrow the fixed room for one atom's record when they migrate",
     ),
+    # The platens touch few particles, but every step marks each local
+    # particle's mesh contacts, and zeroes whole pages of flags for them.
+    SourcePatch(
+        "src/fix_contact_history_mesh.cpp",
+        "    keeppage_[0]->reset(true);\n    intersectpage_[0]->reset(false);\n\n"
+        "    for(int i = 0; i < nlocal; i++)\n    {\n"
+        "      const int nneighs = fix_nneighs_->get_vector_atom_int(i);\n"
+        "      keepflag_[i] = keeppage_[0]->get(nneighs);\n"
+        "      intersectflag_[i] = intersectpage_[0]->get(nneighs);\n"
+        "      if (!keepflag_[i] || !intersectflag_[i])\n"
+        "        error->one(FLERR,\"mesh contact history overflow, boost neigh_modify one\");\n"
+        "    }\n",
+        "    keeppage_[0]->reset(false);\n    intersectpage_[0]->reset(false);\n\n"
+        "    for(int i = 0; i < nlocal; i++)\n    {\n"
+        "      const int nneighs = fix_nneighs_->get_vector_atom_int(i);\n"
+        "      if (nneighs == 0) continue; // no flag of it is ever read (BONDGRAN)\n"
+        "      keepflag_[i] = keeppage_[0]->get(nneighs);\n"
+        "      intersectflag_[i] = intersectpage_[0]->get(nneighs);\n"
+        "      if (!keepflag_[i] || !intersectflag_[i])\n"
+        "        error->one(FLERR,\"mesh contact history overflow, boost neigh_modify one\");\n"
+        "      memset(keepflag_[i],0,nneighs*sizeof(bool));\n"
+        "    }\n",
+        "mark the mesh contacts of the particles near a mesh only, zeroing just their flags",
+    ),
     SourcePatch(
         "src/neigh_gran.cpp",
         '#include "neighbor.h"',
