@@ -1,9 +1,13 @@
-"""The engine benchmark's bookkeeping on a log whose answer is known."""
+"""The engine benchmark's bookkeeping, on a log and on costs whose answer is known."""
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import pytest
 
+from failcast import benchmarks
 from failcast.loop_timers import cost_per_particle_step, loop_segments
 
 LOG = """\
@@ -26,3 +30,37 @@ def test_cost_counts_every_rank_as_a_core(tmp_path):
     log.write_text(LOG)
     # (2 s x 1 + 3 s x 2 cores) over 2 x 1000 x 1000 particle-steps = 4 us
     assert cost_per_particle_step(loop_segments(log)) == pytest.approx(4.0)
+
+
+def _costs_by_engine(seen):
+    """Stands in for a run of the dense cylinder: a cost per particle-step that
+    only says which engine ran, and the cores the run's thread was allowed."""
+    def run(folder, loading, binary):
+        seen.append((binary, sorted(os.sched_getaffinity(0))))
+        cost = 0.3 if binary is not None else 0.1
+        return {"us_per_particle_step_before_peak": cost,
+                "us_per_particle_step_after_peak": 2 * cost}
+    return run
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
+def test_side_by_side_pins_each_run_to_its_own_core_and_swaps_them(tmp_path, monkeypatch):
+    seen = []
+    monkeypatch.setattr(benchmarks, "loop_costs", _costs_by_engine(seen))
+    report = benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=3)
+    cores = sorted(os.sched_getaffinity(0))[:2]
+    assert [(r["baseline_core"], r["this_core"]) for r in report["rounds"]] == [
+        (cores[0], cores[1]), (cores[1], cores[0]), (cores[0], cores[1])]
+    for row in report["rounds"]:
+        assert (Path("/old/liggghts"), [row["baseline_core"]]) in seen
+        assert (None, [row["this_core"]]) in seen
+        assert row["speedup_before_peak"] == pytest.approx(3.0)
+    assert report["speedup_after_peak_median"] == pytest.approx(3.0)
+    # the pinning stays with the runs' threads
+    assert sorted(os.sched_getaffinity(0))[:2] == cores
+
+
+def test_side_by_side_refuses_a_single_core(tmp_path, monkeypatch):
+    monkeypatch.setattr(benchmarks.os, "sched_getaffinity", lambda pid: {0})
+    with pytest.raises(ValueError, match="need 2 cores"):
+        benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=1)

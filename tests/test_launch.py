@@ -33,6 +33,16 @@ def test_one_rank_runs_alone_without_the_job_steps_identity():
         assert env[kept] == STEP_ENVIRONMENT[kept]
 
 
+def test_a_lone_rank_starts_no_support_daemon_unless_the_site_says_otherwise():
+    _, env = launch(ENGINE, ranks=1, environ={"PATH": "/usr/bin"})
+    assert env["OMPI_MCA_ess_singleton_isolated"] == "1"
+    _, env = launch(ENGINE, ranks=1, environ={"OMPI_MCA_ess_singleton_isolated": "0"})
+    assert env["OMPI_MCA_ess_singleton_isolated"] == "0"
+    # ranks under a launcher are the launcher's business
+    _, env = launch(ENGINE, ranks=2, environ={"PATH": "/usr/bin"})
+    assert "OMPI_MCA_ess_singleton_isolated" not in env
+
+
 def test_srun_gets_pmix_unless_it_names_its_own_mpi_plugin():
     argv, env = launch(ENGINE, ranks=2, launcher="srun", environ=STEP_ENVIRONMENT)
     assert argv == ["srun", "--mpi=pmix", "-n", "2", *ENGINE]

@@ -30,6 +30,11 @@ from pathlib import Path
 STEP_IDENTITY_PREFIXES = ("SLURM_STEP", "PMIX_", "PMI_")
 # what srun needs to give Open MPI its ranks, whatever MpiDefault says
 SRUN_MPI_OPTION = "--mpi=pmix"
+# A singleton of Open MPI 4 starts a support daemon (orted) unless told it will
+# stay alone: the engine spawns no processes, and the daemon's start took 2.4 s
+# of every engine start here (2.6 s against 0.24 s for an empty deck).  A
+# setting of the site's own wins.
+ISOLATED_SINGLETON = {"OMPI_MCA_ess_singleton_isolated": "1"}
 
 
 class LaunchError(ValueError):
@@ -37,9 +42,11 @@ class LaunchError(ValueError):
 
 
 def singleton_environment(environ: Mapping[str, str]) -> dict[str, str]:
-    """``environ`` without the job step's identity, for a process run alone."""
-    return {name: value for name, value in environ.items()
-            if not name.startswith(STEP_IDENTITY_PREFIXES)}
+    """``environ`` without the job step's identity, for a process run alone,
+    which is told to start no support daemon (``ISOLATED_SINGLETON``)."""
+    return {**ISOLATED_SINGLETON,
+            **{name: value for name, value in environ.items()
+               if not name.startswith(STEP_IDENTITY_PREFIXES)}}
 
 
 def launch(command: list[str], *, ranks: int = 1, launcher: str = "mpirun",
@@ -65,8 +72,9 @@ def launch(command: list[str], *, ranks: int = 1, launcher: str = "mpirun",
     -------
     argv : list of str
     env : dict
-        For one rank, ``environ`` without the job step's identity
-        (`singleton_environment`); for more, ``environ`` unchanged.
+        For one rank, ``environ`` without the job step's identity and with no
+        support daemon (`singleton_environment`); for more, ``environ``
+        unchanged.
     """
     environ = dict(os.environ if environ is None else environ)
     if isinstance(ranks, bool) or not isinstance(ranks, int) or ranks < 1:
