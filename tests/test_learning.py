@@ -213,6 +213,16 @@ def test_training_twice_gives_identical_models(data, models):
     assert again.interval_halfwidth == first.interval_halfwidth
 
 
+def test_a_forest_fitted_on_two_threads_predicts_bitwise_as_one_fitted_on_one(data):
+    rows = learning.add_targets(data, ["axial_stress"])
+    params = {"n_estimators": 200, "max_depth": None, "min_samples_leaf": 1}
+    alone = learning.fitted(params, rows, FEATURES, "axial_stress", seed=0, n_jobs=1)
+    threaded = learning.fitted(params, rows, FEATURES, "axial_stress", seed=0, n_jobs=2)
+    for _ in range(3):  # threads finishing in another order would show in the last bits
+        np.testing.assert_array_equal(threaded.predict(rows[FEATURES]),
+                                      alone.predict(rows[FEATURES]))
+
+
 def test_the_verification_model_is_refitted_on_every_training_row(data, models):
     from sklearn.ensemble import RandomForestRegressor
 

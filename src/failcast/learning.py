@@ -296,12 +296,16 @@ def metrics_of(actual, predicted) -> dict:
 
 
 def forest(params: dict, seed: int, n_jobs: int = 1) -> RandomForestRegressor:
-    """A seeded forest; its trees, and so its predictions, do not depend on ``n_jobs``."""
+    """A seeded forest; its trees do not depend on ``n_jobs``."""
     return RandomForestRegressor(**params, random_state=seed, n_jobs=n_jobs)
 
 
 def fitted(params: dict, df: pd.DataFrame, features, target: str, seed: int, n_jobs: int = 1):
-    return forest(params, seed, n_jobs).fit(df[list(features)], df[target].to_numpy(dtype=float))
+    """A forest fitted on ``n_jobs`` threads that predicts on one: threads add the
+    trees' predictions in the order they finish, which moves the last bits of
+    the mean from one run to the next."""
+    model = forest(params, seed, n_jobs).fit(df[list(features)], df[target].to_numpy(dtype=float))
+    return model.set_params(n_jobs=1)
 
 
 def repeated_split_scores(df: pd.DataFrame, target: str, protocol: str, params: dict, features,
