@@ -43,6 +43,15 @@ def test_a_lone_rank_starts_no_support_daemon_unless_the_site_says_otherwise():
     assert "OMPI_MCA_ess_singleton_isolated" not in env
 
 
+def test_mpirun_checks_its_ranks_locally_and_srun_is_left_to_slurm():
+    _, env = launch(ENGINE, ranks=2, launcher="mpirun", environ={"PATH": "/usr/bin"})
+    assert env["PMIX_MCA_psec"] == "native"
+    _, env = launch(ENGINE, ranks=2, launcher="mpirun", environ={"PMIX_MCA_psec": "munge"})
+    assert env["PMIX_MCA_psec"] == "munge"
+    _, env = launch(ENGINE, ranks=2, launcher="srun", environ=STEP_ENVIRONMENT)
+    assert env == STEP_ENVIRONMENT
+
+
 def test_srun_gets_pmix_unless_it_names_its_own_mpi_plugin():
     argv, env = launch(ENGINE, ranks=2, launcher="srun", environ=STEP_ENVIRONMENT)
     assert argv == ["srun", "--mpi=pmix", "-n", "2", *ENGINE]

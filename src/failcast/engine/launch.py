@@ -30,11 +30,16 @@ from pathlib import Path
 STEP_IDENTITY_PREFIXES = ("SLURM_STEP", "PMIX_", "PMI_")
 # what srun needs to give Open MPI its ranks, whatever MpiDefault says
 SRUN_MPI_OPTION = "--mpi=pmix"
-# A singleton of Open MPI 4 starts a support daemon (orted) unless told it will
-# stay alone: the engine spawns no processes, and the daemon's start took 2.4 s
-# of every engine start here (2.6 s against 0.24 s for an empty deck).  A
-# setting of the site's own wins.
+# PMIx servers authenticate their clients with munge whenever Slurm's munge
+# library is installed, and retry while its daemon is down: 2.3 s of every
+# launch here (an empty deck took 2.62 s as a singleton, 0.36 s with the local
+# check; `mpirun -n 1 /bin/true` 2.33 s against 0.09 s).  So a singleton of
+# Open MPI 4, which starts a support daemon (orted) with such a server, is told
+# it stays alone (the engine spawns no processes; 0.26 s), and mpirun's servers,
+# whose clients are the ranks on their own node, check them locally.  A
+# setting of the site's own wins; srun's PMIx is Slurm's business.
 ISOLATED_SINGLETON = {"OMPI_MCA_ess_singleton_isolated": "1"}
+MPIRUN_CLIENT_CHECK = {"PMIX_MCA_psec": "native"}
 
 
 class LaunchError(ValueError):
@@ -73,8 +78,8 @@ def launch(command: list[str], *, ranks: int = 1, launcher: str = "mpirun",
     argv : list of str
     env : dict
         For one rank, ``environ`` without the job step's identity and with no
-        support daemon (`singleton_environment`); for more, ``environ``
-        unchanged.
+        support daemon (`singleton_environment`); for more, ``environ``, to
+        which mpirun adds the local check of its ranks (``MPIRUN_CLIENT_CHECK``).
     """
     environ = dict(os.environ if environ is None else environ)
     if isinstance(ranks, bool) or not isinstance(ranks, int) or ranks < 1:
@@ -87,6 +92,7 @@ def launch(command: list[str], *, ranks: int = 1, launcher: str = "mpirun",
     program = Path(start[0]).name
     if program == "mpirun":  # runs as root here, may share cores
         start += ["--allow-run-as-root", "--oversubscribe"]
+        environ = {**MPIRUN_CLIENT_CHECK, **environ}
     elif program == "srun" and not any(arg.startswith("--mpi") for arg in start[1:]):
         start.append(SRUN_MPI_OPTION)
     return start + ["-n", str(ranks)] + list(command), environ
