@@ -3,8 +3,8 @@
 ``failcast-bench engine`` compresses a dense bonded cylinder of about 5000
 particles and reports the cost per particle-step on one core before and
 after the stress peak, from LIGGGHTS' own loop timers, with the engine's
-build time.  It runs the same sample side by side at cautious settings
-(time step 0.5 x critical, a broken pair's contact on the step after its break), with
+build time.  It runs the same sample at cautious settings (time step 0.5 x
+critical, a broken pair's contact on the step after its break), then with
 one change at a time up to the study's, and with ``--baseline BINARY``
 (repeatable) first on other engine builds at the cautious settings, so
 every speed-up is a ratio measured in one invocation.  With ``--side-by-side
