@@ -35,7 +35,7 @@ def test_cost_counts_every_rank_as_a_core(tmp_path):
 def _costs_by_engine(seen):
     """Stands in for a run of the dense cylinder: a cost per particle-step that
     only says which engine ran, and the cores the run's thread was allowed."""
-    def run(folder, loading, binary):
+    def run(folder, loading, binary, sample_file):
         seen.append((binary, sorted(os.sched_getaffinity(0))))
         cost = 0.3 if binary is not None else 0.1
         return {"us_per_particle_step_before_peak": cost,
@@ -47,7 +47,8 @@ def _costs_by_engine(seen):
 def test_side_by_side_pins_each_run_to_its_own_core_and_swaps_them(tmp_path, monkeypatch):
     seen = []
     monkeypatch.setattr(benchmarks, "loop_costs", _costs_by_engine(seen))
-    report = benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=3)
+    report = benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=3,
+                                     sample_file=tmp_path / "sample.data")
     cores = sorted(os.sched_getaffinity(0))[:2]
     assert [(r["baseline_core"], r["this_core"]) for r in report["rounds"]] == [
         (cores[0], cores[1]), (cores[1], cores[0]), (cores[0], cores[1])]
@@ -63,4 +64,5 @@ def test_side_by_side_pins_each_run_to_its_own_core_and_swaps_them(tmp_path, mon
 def test_side_by_side_refuses_a_single_core(tmp_path, monkeypatch):
     monkeypatch.setattr(benchmarks.os, "sched_getaffinity", lambda pid: {0})
     with pytest.raises(ValueError, match="need 2 cores"):
-        benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=1)
+        benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=1,
+                                sample_file=tmp_path / "sample.data")

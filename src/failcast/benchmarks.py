@@ -54,7 +54,7 @@ from failcast.packing_bench import packing_benchmark
 from failcast.parameters import Loading, MicroParameters, Sample
 from failcast.sanity import UnphysicalRun
 from failcast.scaling import STEPS, TARGET_PARTICLES, scaling_benchmark
-from failcast.simulation import run_compression
+from failcast.simulation import pack_sample, run_compression
 
 # rock 2's geometry with slightly smaller grains: about 5000 particles
 DENSE_CYLINDER = Sample(radius=5e-3, height=20e-3, r_min=0.235e-3, r_max=0.47e-3,
@@ -97,23 +97,33 @@ SETTINGS_STEPS = [
 ]
 
 
-def timed_run(folder: Path, loading: Loading, binary: Path | None) -> dict:
-    """One compression of the dense cylinder: its cost and its result.
+def packed_dense_cylinder(folder: Path) -> Path:
+    """The dense cylinder packed once into ``folder``, for all of a benchmark's
+    runs: the packing is deterministic, and a run then starts with its engine."""
+    folder.mkdir(parents=True, exist_ok=True)
+    sample_file = folder / "dense_cylinder.data"
+    pack_sample(DENSE_CYLINDER, sample_file)
+    return sample_file
+
+
+def timed_run(folder: Path, loading: Loading, binary: Path | None, sample_file: Path) -> dict:
+    """One compression of the dense cylinder (packed in ``sample_file``): its cost and its result.
 
     Besides LIGGGHTS' loop (wall) times, the engine's CPU time (user and system,
     from the operating system's account of finished child processes): on a
     shared machine wall times follow the load, CPU times far less."""
     cpu_before = _children_cpu_seconds()
-    run = loop_costs(folder, loading, binary)
+    run = loop_costs(folder, loading, binary, sample_file)
     cpu_seconds = _children_cpu_seconds() - cpu_before
     run["cpu_us_per_particle_step"] = round(1e6 * cpu_seconds / run.pop("particle_steps"), 4)
     return run
 
 
-def loop_costs(folder: Path, loading: Loading, binary: Path | None) -> dict:
-    """One compression of the dense cylinder: its loop timers' cost per
-    particle-step before and after the peak, and its result."""
-    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary)
+def loop_costs(folder: Path, loading: Loading, binary: Path | None, sample_file: Path) -> dict:
+    """One compression of the dense cylinder (packed in ``sample_file``): its loop
+    timers' cost per particle-step before and after the peak, and its result."""
+    result = run_compression(folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary,
+                             sample_file=sample_file)
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]
     before = [s for s in segments if s["end_step"] <= peak]
@@ -139,7 +149,7 @@ def _children_cpu_seconds() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def side_by_side(folder: Path, baseline: Path, rounds: int) -> dict:
+def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path) -> dict:
     """``baseline`` and this engine at the cautious settings, run at the same
     time, each pinned to a core of its own (the cores swapped every round),
     ``rounds`` times: per round both costs before and after the peak and
@@ -152,7 +162,7 @@ def side_by_side(folder: Path, baseline: Path, rounds: int) -> dict:
     def pinned(run_folder: Path, binary: Path | None, core: int) -> dict:
         # the affinity of this thread, which the engine's process inherits
         os.sched_setaffinity(0, {core})
-        return loop_costs(run_folder, CAUTIOUS_SETTINGS, binary)
+        return loop_costs(run_folder, CAUTIOUS_SETTINGS, binary, sample_file)
 
     per_round = []
     for number in range(rounds):
@@ -177,16 +187,17 @@ def engine_benchmark(folder: Path, baselines: list[Path] = (), side_by_side_roun
     variants = [(f"baseline {binary}, cautious settings", CAUTIOUS_SETTINGS, binary)
                 for binary in baselines]
     variants += [(f"this engine, {name}", loading, None) for name, loading in SETTINGS_STEPS]
+    sample_file = packed_dense_cylinder(folder)
     runs = {}
     for index, (name, loading, binary) in enumerate(variants):
-        runs[name] = timed_run(folder / f"variant{index}", loading, binary)
+        runs[name] = timed_run(folder / f"variant{index}", loading, binary, sample_file)
     first = next(iter(runs.values()))
     for run in runs.values():  # speed-ups against the first variant, same sample
         run["speedup_wall"] = round(first["wall_time_s"] / run["wall_time_s"], 3)
         for phase in ("before_peak", "after_peak"):
             key = f"us_per_particle_step_{phase}"
             run[f"speedup_per_particle_step_{phase}"] = round(first[key] / run[key], 3)
-    beside = [side_by_side(folder / f"side_by_side{index}", binary, side_by_side_rounds)
+    beside = [side_by_side(folder / f"side_by_side{index}", binary, side_by_side_rounds, sample_file)
               for index, binary in enumerate(baselines)] if side_by_side_rounds else []
     build_record = engine.binary_path().parent / "build.json"
     return {"runs": runs, "side_by_side": beside,
@@ -197,8 +208,9 @@ def window_benchmark(folder: Path) -> dict:
     """Cost per particle-step with the window statistics sampled as the study
     does (``loading.window_samples`` times per checkpoint interval), and once
     (their cost is the difference)."""
+    sample_file = packed_dense_cylinder(folder)
     runs = {f"{samples} sample(s) per window": timed_run(
-                folder / f"samples{samples}", Loading(window_samples=samples), None)
+                folder / f"samples{samples}", Loading(window_samples=samples), None, sample_file)
             for samples in (1, Loading().window_samples)}
     once, full = runs.values()
     extra = {f"extra_{key}": round(full[key] - once[key], 4)
