@@ -6,8 +6,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from failcast import comparisons
+from failcast import comparisons, learning
+from failcast.learning import LearningSettings
 from test_learning import synthetic_runs
+
+SETTINGS = LearningSettings(seed=0, n_jobs=2)
 
 
 @pytest.fixture(scope="module")
@@ -40,24 +43,54 @@ def test_a_rock_the_forest_never_saw_is_not_predicted_from_its_own_rows():
     df = pd.concat(frames, ignore_index=True)
     df["vx_mean"] = df.rock.str[-1].astype(float) + rng.normal(0, 0.01, len(df))
     params = {"n_estimators": 20}
-    pooled = comparisons.fit_predict("pooled", df.iloc[::2], df.iloc[1::2], "axial_stress", params, 0)
+    halves = (np.arange(0, len(df), 2), np.arange(1, len(df), 2))
+    pooled, = comparisons.held_out_predictions("pooled", df, "axial_stress", params, [halves],
+                                               SETTINGS)
     assert np.corrcoef(pooled, df.axial_stress.iloc[1::2])[0, 1] > 0.99
-    for rock, train, test in comparisons.leave_one_rock_out(df):
-        predicted = comparisons.fit_predict("pooled", df.iloc[train], df.iloc[test],
-                                            "axial_stress", params, 0)
+    held_out = comparisons.leave_one_rock_out(df)
+    for (rock, _, test), predicted in zip(held_out, comparisons.held_out_predictions(
+            "pooled", df, "axial_stress", params, [(fit, test) for _, fit, test in held_out],
+            SETTINGS)):
         truth = df.axial_stress.iloc[test].mean()
         if rock in ("rock1", "rock4"):  # outside the range seen: no forest extrapolates
             assert abs(predicted.mean() - truth) > 50
 
 
 def test_per_rock_forests_see_only_their_rock(data):
-    train, test = data.iloc[::2], data.iloc[1::2]
-    predicted = comparisons.fit_predict("per rock", train, test, "axial_stress",
-                                        {"n_estimators": 10}, 0)
-    assert np.isfinite(predicted).all() and len(predicted) == len(test)
+    fit, test = np.arange(0, len(data), 2), np.arange(1, len(data), 2)
+    params = {"n_estimators": 10}
+    predicted, = comparisons.held_out_predictions("per rock", data, "axial_stress", params,
+                                                  [(fit, test)], SETTINGS)
+    rocks = data.rock.to_numpy()
+    for rock in set(rocks):
+        own = learning.fitted(params, data.iloc[fit[rocks[fit] == rock]], comparisons.FEATURES,
+                              "axial_stress", SETTINGS.seed)
+        np.testing.assert_array_equal(predicted[rocks[test] == rock],
+                                      own.predict(data.iloc[test[rocks[test] == rock]][
+                                          comparisons.FEATURES]))
+    without_rock4 = fit[rocks[fit] != "rock4"]
     with pytest.raises(ValueError, match="rock4"):
-        comparisons.fit_predict("per rock", train[train.rock != "rock4"], test, "axial_stress",
-                                {"n_estimators": 10}, 0)
+        comparisons.held_out_predictions("per rock", data, "axial_stress", params,
+                                         [(without_rock4, test)], SETTINGS)
+
+
+def test_splits_whose_held_out_rows_overlap_are_each_predicted_by_their_own_forest(data):
+    """Repeated splits share test rows; each split's predictions are its own forest's."""
+    params = {"n_estimators": 10}
+    splits = [learning.holdout_split(data, "random", SETTINGS, seed=seed) for seed in (0, 1, 2)]
+    assert set(splits[0][1]) & set(splits[1][1])
+    for variant in ("pooled", "per rock"):
+        predicted = comparisons.held_out_predictions(variant, data, "axial_stress", params,
+                                                     splits, SETTINGS)
+        for (fit, test), values in zip(splits, predicted):
+            alone, = comparisons.held_out_predictions(variant, data, "axial_stress", params,
+                                                      [(fit, test)], SETTINGS)
+            np.testing.assert_array_equal(values, alone)
+        pooled_alone = learning.fitted(params, data.iloc[splits[1][0]], comparisons.FEATURES,
+                                       "axial_stress", SETTINGS.seed)
+        if variant == "pooled":
+            np.testing.assert_array_equal(
+                predicted[1], pooled_alone.predict(data.iloc[splits[1][1]][comparisons.FEATURES]))
 
 
 def test_dimensionless_predictions_convert_back_from_what_is_known():

@@ -213,6 +213,30 @@ def test_training_twice_gives_identical_models(data, models):
     assert again.interval_halfwidth == first.interval_halfwidth
 
 
+def test_the_grid_search_selects_and_scores_as_scikit_learns_to_the_bit(data):
+    """Forests that differ only in their tree count share one growing forest per fold;
+    scikit-learn's GridSearchCV fits each afresh.  Their choice and scores agree."""
+    from sklearn.model_selection import GridSearchCV
+
+    rows = learning.add_targets(data, ["axial_stress"])
+    settings = LearningSettings(folds=3, seed=4, n_jobs=2, grid={
+        "n_estimators": [30, 10], "max_depth": [None, 3], "min_samples_leaf": [1, 4]})
+    for kind in ("kfold_shuffled", "group_kfold"):
+        folds = learning.cv_folds(rows, kind, settings)
+        ours = learning.grid_search(rows, "axial_stress", FEATURES, folds, settings)
+        theirs = GridSearchCV(learning.forest({}, settings.seed), settings.grid, cv=folds,
+                              scoring={"r2": "r2", "mae": "neg_mean_absolute_error"}, refit="r2")
+        theirs.fit(rows[FEATURES], rows["axial_stress"].to_numpy())
+        assert ours.candidates == theirs.cv_results_["params"]
+        np.testing.assert_array_equal(ours.mean_r2, theirs.cv_results_["mean_test_r2"])
+        assert ours.best_params == theirs.best_params_
+        scores = learning.fold_scores(rows["axial_stress"], ours.best_out_of_fold, folds)
+        for fold in range(len(folds)):
+            best = theirs.best_index_
+            assert scores["r2"][fold] == theirs.cv_results_[f"split{fold}_test_r2"][best]
+            assert scores["mae"][fold] == -theirs.cv_results_[f"split{fold}_test_mae"][best]
+
+
 def test_a_forest_fitted_on_two_threads_predicts_bitwise_as_one_fitted_on_one(data):
     rows = learning.add_targets(data, ["axial_stress"])
     params = {"n_estimators": 200, "max_depth": None, "min_samples_leaf": 1}
@@ -279,7 +303,9 @@ def test_conformal_intervals_reach_their_coverage_on_exchangeable_groups():
     train, new = groups(40, 0), groups(300, 1000)
     settings = LearningSettings(folds=5, seed=0, coverage=0.9)
     params = {"n_estimators": 50, "min_samples_leaf": 5}
-    width = learning.conformal_halfwidth(train, "y", params, features, settings)
+    width = learning.conformal_halfwidth(
+        train.y, learning.out_of_fold(train, "y", params, features, settings, "group_kfold"),
+        settings.coverage)
     model = learning.fitted(params, train, features, "y", 0)
     error = np.abs(new.y - model.predict(new[features]))
     assert 0.86 <= (error <= width).mean() <= 0.95

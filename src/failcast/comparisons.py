@@ -204,22 +204,28 @@ def absolute(target: str, predicted, rows: pd.DataFrame) -> np.ndarray:
     return predicted
 
 
-def fit_predict(variant: str, train: pd.DataFrame, test: pd.DataFrame, target: str, params: dict,
-                seed: int, n_jobs: int = 1) -> np.ndarray:
-    """Predictions of ``test`` by the variant's forest(s) fitted on ``train``; per rock,
-    each rock's rows by a forest of that rock's training rows alone."""
-    features = TRANSFER_VARIANTS[variant]
-    if variant != "per rock":
-        return learning.fitted(params, train, features, target, seed, n_jobs).predict(test[features])
-    predicted = np.full(len(test), np.nan)
-    for rock, rows in test.groupby("rock"):
-        own = train[train.rock == rock]
-        if not len(own):
-            raise ValueError(f"per-rock forest: no training row of {rock}")
-        where = test.index.get_indexer(rows.index)
-        predicted[where] = learning.fitted(params, own, features, target, seed,
-                                           n_jobs).predict(rows[features])
-    return predicted
+def held_out_predictions(variant: str, df: pd.DataFrame, target: str, params: dict, splits: list,
+                         settings: LearningSettings) -> list:
+    """For each (fit, predict) position pair into ``df``, the predictions of the
+    ``predict`` rows by the variant's forest(s) fitted on the ``fit`` rows; per
+    rock, each rock's rows by a forest of that rock's ``fit`` rows alone."""
+    rocks = df["rock"].astype(str).to_numpy()
+    pairs, owners = [], []  # one forest per pair; its split's index
+    for index, (fit, predict) in enumerate(splits):
+        parts = [(fit, predict)] if variant != "per rock" else [
+            (fit[rocks[fit] == rock], predict[rocks[predict] == rock])
+            for rock in sorted(set(rocks[predict]))]
+        for own_fit, own_predict in parts:
+            if not len(own_fit):
+                raise ValueError(f"per-rock forest: no training row of {rocks[own_predict[0]]}")
+            pairs.append((own_fit, own_predict))
+            owners.append(index)
+    # the splits' predict rows may overlap: each split fills its own copy
+    predicted = [np.full(len(df), np.nan) for _ in splits]
+    for index, (_, part), values in zip(owners, pairs, learning.split_predictions(
+            df, target, params, TRANSFER_VARIANTS[variant], pairs, settings)):
+        predicted[index][part] = values
+    return [whole[predict] for whole, (_, predict) in zip(predicted, splits)]
 
 
 def leave_one_rock_out(df: pd.DataFrame) -> list[tuple[str, np.ndarray, np.ndarray]]:
@@ -246,27 +252,32 @@ def transfer(training: pd.DataFrame, verification: pd.DataFrame, models,
             train = learning.add_targets(train, [absolute_target])
             checked = learning.add_targets(verification)
             checked = checked[learning.until_failure(checked)].reset_index(drop=True)
+            # the verification rows after the training rows: one frame for every forest
+            both = pd.concat([train, checked], ignore_index=True)
+            onto_checked = (np.arange(len(train)), len(train) + np.arange(len(checked)))
             for variant in TRANSFER_VARIANTS:
                 row = {"targets": kind, "target": target, "variant": variant}
                 for protocol in learning.PROTOCOLS:
-                    scores = []
-                    for repeat in range(settings.repeats):
-                        fit, test = learning.holdout_split(train, protocol, settings,
-                                                           seed=settings.seed + repeat)
-                        predicted = fit_predict(variant, train.iloc[fit], train.iloc[test], target,
-                                                params, settings.seed, settings.n_jobs)
-                        scores.append(metrics_of(train[target].iloc[test], predicted)["r2"])
+                    splits = [learning.holdout_split(train, protocol, settings,
+                                                     seed=settings.seed + repeat)
+                              for repeat in range(settings.repeats)]
+                    predicted = held_out_predictions(variant, train, target, params, splits,
+                                                     settings)
+                    scores = [metrics_of(train[target].iloc[test], values)["r2"]
+                              for (_, test), values in zip(splits, predicted)]
                     row[f"test R² ({protocol})"] = _mean_std_text(scores)
                 if variant != "per rock":
-                    held_out = {}
-                    for rock, fit, test in leave_one_rock_out(train):
-                        predicted = fit_predict(variant, train.iloc[fit], train.iloc[test], target,
-                                                params, settings.seed, settings.n_jobs)
-                        held_out[rock] = metrics_of(train[target].iloc[test], predicted)["r2"]
-                    row["leave one rock out R² (mean)"] = float(np.mean(list(held_out.values())))
+                    held_out = leave_one_rock_out(train)
+                    predicted = held_out_predictions(variant, train, target, params,
+                                                     [(fit, test) for _, fit, test in held_out],
+                                                     settings)
+                    r2 = {rock: metrics_of(train[target].iloc[test], values)["r2"]
+                          for (rock, _, test), values in zip(held_out, predicted)}
+                    row["leave one rock out R² (mean)"] = float(np.mean(list(r2.values())))
                     row["leave one rock out R² per rock"] = ", ".join(
-                        f"{rock} {value:.2f}" for rock, value in held_out.items())
-                predicted = fit_predict(variant, train, checked, target, params, settings.seed, settings.n_jobs)
+                        f"{rock} {value:.2f}" for rock, value in r2.items())
+                predicted, = held_out_predictions(variant, both, target, params, [onto_checked],
+                                                  settings)
                 row["verification median R² (until failure)"] = float(
                     _per_run_r2(checked, predicted, target).median())
                 if kind == "dimensionless":

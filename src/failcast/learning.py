@@ -48,10 +48,10 @@ import pandas as pd
 from sklearn.ensemble import RandomForestRegressor
 from sklearn.metrics import mean_absolute_error, mean_squared_error, r2_score
 from sklearn.model_selection import (
-    GridSearchCV,
     GroupKFold,
     GroupShuffleSplit,
     KFold,
+    ParameterGrid,
     train_test_split,
 )
 
@@ -71,7 +71,6 @@ METRICS = ("r2", "mae", "mse")
 ROWS = ("until_failure", "all")
 SPANS = ("whole curve", "until failure")
 CV_KINDS = ("kfold_shuffled", "kfold_unshuffled", "group_kfold")
-_SCORING = {"r2": "r2", "mae": "neg_mean_absolute_error", "mse": "neg_mean_squared_error"}
 _SEARCH_FOLDS = {"random": "kfold_shuffled", "grouped": "group_kfold"}
 
 
@@ -92,7 +91,7 @@ class LearningSettings:
     failure: str = _learning_default("failure")  # a key of macro.FAILURE_DEFINITIONS
     rows: str = _learning_default("rows")  # "until_failure" or "all"
     coverage: float = _learning_default("coverage")  # nominal coverage of the intervals
-    n_jobs: int = 1  # parallel fits of the grid search
+    n_jobs: int = 1  # forests fitted at once, one per process
 
     def __post_init__(self):
         if not 0.0 < self.test_fraction < 1.0:
@@ -308,24 +307,39 @@ def fitted(params: dict, df: pd.DataFrame, features, target: str, seed: int, n_j
     return model.set_params(n_jobs=1)
 
 
+def split_predictions(df: pd.DataFrame, target: str, params: dict, features, splits: list,
+                      settings: LearningSettings) -> list:
+    """For each (fit, predict) position pair, the predictions of the ``predict`` rows
+    by a forest of ``params`` fitted on the ``fit`` rows.  The forests grow one
+    per process, ``settings.n_jobs`` at a time: many small forests keep two
+    processes busier than two threads share one forest."""
+    X, y = df[list(features)], df[target].to_numpy(dtype=float)
+    size = params.get("n_estimators", RandomForestRegressor().n_estimators)
+    grown = joblib.Parallel(n_jobs=settings.n_jobs)(
+        joblib.delayed(_predictions_as_forest_grows)(params, [size], settings.seed,
+                                                     X.iloc[fit], y[fit], X.iloc[predict])
+        for fit, predict in splits)
+    return [per_size[0] for per_size in grown]
+
+
 def repeated_split_scores(df: pd.DataFrame, target: str, protocol: str, params: dict, features,
                           settings: LearningSettings) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Test-set R², MAE, MSE of ``settings.repeats`` seeded 80/20 splits (seeds
     ``seed``, ``seed + 1`` ...): a forest of ``params`` fitted on each 80 % and
     scored on its 20 %.  Returns the scores (one row per repeat) and the first
     split's test rows with their predictions."""
-    scores, first = [], None
-    for repeat in range(settings.repeats):
-        train, test = holdout_split(df, protocol, settings, seed=settings.seed + repeat)
-        model = fitted(params, df.iloc[train], features, target, settings.seed, settings.n_jobs)
-        predicted = model.predict(df.iloc[test][list(features)])
-        actual = df[target].to_numpy(dtype=float)[test]
+    splits = [holdout_split(df, protocol, settings, seed=settings.seed + repeat)
+              for repeat in range(settings.repeats)]
+    actual = df[target].to_numpy(dtype=float)
+    scores = []
+    for repeat, ((train, test), predicted) in enumerate(
+            zip(splits, split_predictions(df, target, params, features, splits, settings))):
         scores.append({"repeat": repeat, "test_rows": len(test),
                        "test_runs": df["run"].iloc[test].nunique(),
                        "shared_runs": len(set(df["run"].iloc[train]) & set(df["run"].iloc[test])),
-                       **metrics_of(actual, predicted)})
-        if first is None:
-            first = _rows_with(df.iloc[test], actual, predicted)
+                       **metrics_of(actual[test], predicted)})
+        if repeat == 0:
+            first = _rows_with(df.iloc[test], actual[test], predicted)
     return pd.DataFrame(scores), first
 
 
@@ -338,32 +352,90 @@ def _rows_with(rows: pd.DataFrame, actual, predicted) -> pd.DataFrame:
     return out
 
 
-def cross_validation_scores(df: pd.DataFrame, target: str, params: dict, features,
-                            settings: LearningSettings, kind: str) -> dict:
-    """metric -> per-fold scores of a forest of ``params`` under one kind of K folds."""
-    per_fold = []
-    for fit, validate in cv_folds(df, kind, settings):
-        model = fitted(params, df.iloc[fit], features, target, settings.seed, settings.n_jobs)
-        per_fold.append(metrics_of(df[target].to_numpy(dtype=float)[validate],
-                                   model.predict(df.iloc[validate][list(features)])))
+def out_of_fold(df: pd.DataFrame, target: str, params: dict, features, settings: LearningSettings,
+                kind: str) -> np.ndarray:
+    """Each row predicted by a forest of ``params`` fitted on the other folds of ``kind``."""
+    folds = cv_folds(df, kind, settings)
+    predicted = np.empty(len(df))
+    for (_, validate), part in zip(folds, split_predictions(df, target, params, features, folds,
+                                                            settings)):
+        predicted[validate] = part
+    return predicted
+
+
+def fold_scores(actual, predicted, folds) -> dict:
+    """metric -> per-fold scores of out-of-fold predictions."""
+    actual, predicted = np.asarray(actual, dtype=float), np.asarray(predicted, dtype=float)
+    per_fold = [metrics_of(actual[validate], predicted[validate]) for _, validate in folds]
     return {name: np.array([fold[name] for fold in per_fold]) for name in METRICS}
 
 
-def conformal_halfwidth(df: pd.DataFrame, target: str, params: dict, features,
-                        settings: LearningSettings, coverage: float | None = None) -> float:
-    """Split-conformal half-width on run groups: the ``ceil((n + 1) coverage) / n``
-    quantile of the absolute out-of-fold residuals under ``GroupKFold`` by run,
-    so that ``prediction ± half-width`` covers ``coverage`` of a new run's rows
-    when runs are exchangeable."""
-    coverage = settings.coverage if coverage is None else coverage
-    residuals = np.empty(len(df))
-    for fit, validate in cv_folds(df, "group_kfold", settings):
-        model = fitted(params, df.iloc[fit], features, target, settings.seed, settings.n_jobs)
-        residuals[validate] = np.abs(df[target].to_numpy(dtype=float)[validate]
-                                     - model.predict(df.iloc[validate][list(features)]))
+def conformal_halfwidth(actual, out_of_fold_predicted, coverage: float) -> float:
+    """Split-conformal half-width: the ``ceil((n + 1) coverage) / n`` quantile of the
+    absolute out-of-fold residuals.  From folds grouped by run, ``prediction ±
+    half-width`` covers ``coverage`` of a new run's rows when runs are exchangeable."""
+    residuals = np.abs(np.asarray(actual, dtype=float) - out_of_fold_predicted)
     n = len(residuals)
     level = min(1.0, math.ceil((n + 1) * coverage) / n)
     return float(np.quantile(residuals, level, method="higher"))
+
+
+@dataclass(frozen=True)
+class GridSearch:
+    """The grid points in ``ParameterGrid`` order, their mean cross-validation R²,
+    and the best point's out-of-fold predictions."""
+
+    candidates: list
+    mean_r2: np.ndarray
+    best: int  # the first point of the highest mean R², as GridSearchCV picks it
+    best_out_of_fold: np.ndarray
+
+    @property
+    def best_params(self) -> dict:
+        return dict(self.candidates[self.best])
+
+
+def _predictions_as_forest_grows(params: dict, sizes: list, seed: int, X_fit, y_fit, X_validate) -> list:
+    """Predictions of ``X_validate`` by the forest of ``params`` at each of ``sizes``
+    (ascending tree counts).  Warm start adds trees to the smaller forest, and a
+    seeded forest's first trees are those of the same forest with fewer trees, so
+    each forest is the one a fresh fit at its size makes."""
+    model = forest({**params, "n_estimators": sizes[0]}, seed).set_params(warm_start=True)
+    predicted = []
+    for size in sizes:
+        predicted.append(model.set_params(n_estimators=size).fit(X_fit, y_fit).predict(X_validate))
+    return predicted
+
+
+def grid_search(df: pd.DataFrame, target: str, features, folds: list,
+                settings: LearningSettings) -> GridSearch:
+    """Every point of ``settings.grid`` scored by cross validation on ``folds``, which
+    must partition the rows.  What GridSearchCV selects, to the bit, for less work:
+    the points that differ only in ``n_estimators`` share one growing forest per fold."""
+    candidates = list(ParameterGrid(settings.grid))
+    default_size = RandomForestRegressor().n_estimators
+    groups: dict = {}  # the parameters besides n_estimators -> [(size, candidate index)]
+    for index, params in enumerate(candidates):
+        others = tuple(sorted((k, v) for k, v in params.items() if k != "n_estimators"))
+        groups.setdefault(others, []).append((params.get("n_estimators", default_size), index))
+    X, y = df[list(features)], df[target].to_numpy(dtype=float)
+    tasks = [(others, sorted({size for size, _ in members}), fit, validate)
+             for others, members in groups.items() for fit, validate in folds]
+    results = joblib.Parallel(n_jobs=settings.n_jobs)(
+        joblib.delayed(_predictions_as_forest_grows)(
+            dict(others), sizes, settings.seed, X.iloc[fit], y[fit], X.iloc[validate])
+        for others, sizes, fit, validate in tasks)
+    predicted = np.full((len(candidates), len(df)), np.nan)
+    for (others, sizes, _, validate), per_size in zip(tasks, results):
+        for size, index in groups[others]:
+            predicted[index, validate] = per_size[sizes.index(size)]
+    if np.isnan(predicted).any():
+        raise ValueError("the search's folds must predict every row exactly once")
+    r2 = np.array([fold_scores(y, row, folds)["r2"] for row in predicted])
+    mean_r2 = np.average(r2, axis=1)
+    best = int(np.argmax(mean_r2))
+    return GridSearch(candidates=candidates, mean_r2=mean_r2, best=best,
+                      best_out_of_fold=predicted[best])
 
 
 def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
@@ -399,20 +471,25 @@ def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
     features = feature_list(feature_set)
     df = learning_rows(train_df, target, features, settings.rows)
     folds = cv_folds(df, protocol, settings)
-    search = GridSearchCV(forest({}, settings.seed), param_grid=settings.grid, scoring=_SCORING,
-                          refit="r2", cv=folds, n_jobs=settings.n_jobs, error_score="raise")
-    search.fit(df[features], df[target].to_numpy(dtype=float))
-    params = dict(search.best_params_)
-    grid_r2 = search.cv_results_["mean_test_r2"]
+    search = grid_search(df, target, features, folds, settings)
+    params = search.best_params
     test_scores, holdout = repeated_split_scores(df, target, protocol, params, features, settings)
-    cv_scores = {kind: cross_validation_scores(df, target, params, features, settings, kind)
-                 for kind in CV_KINDS}
+    # the search has already predicted its own folds with the best parameters
+    predicted = {_SEARCH_FOLDS[protocol]: search.best_out_of_fold}
+    for kind in CV_KINDS:
+        if kind not in predicted:
+            predicted[kind] = out_of_fold(df, target, params, features, settings, kind)
+    actual = df[target].to_numpy(dtype=float)
     return TrainedModel(
         target=target, protocol=protocol, feature_set=feature_set, features=tuple(features),
-        estimator=search.best_estimator_, best_params=params,
-        grid_r2_spread=float(np.max(grid_r2) - np.median(grid_r2)),
-        test_scores=test_scores, cv_scores=cv_scores, holdout=holdout,
-        interval_halfwidth=conformal_halfwidth(df, target, params, features, settings),
+        estimator=fitted(params, df, features, target, settings.seed, settings.n_jobs),
+        best_params=params,
+        grid_r2_spread=float(np.max(search.mean_r2) - np.median(search.mean_r2)),
+        test_scores=test_scores,
+        cv_scores={kind: fold_scores(actual, predicted[kind], cv_folds(df, kind, settings))
+                   for kind in CV_KINDS},
+        holdout=holdout,
+        interval_halfwidth=conformal_halfwidth(actual, predicted["group_kfold"], settings.coverage),
         train_rows=len(df), train_runs=tuple(sorted(df["run"].astype(str).unique())),
         settings=settings)
 
