@@ -120,6 +120,14 @@ def test_shap_puts_the_determining_feature_first(models, data):
     assert importance.is_monotonic_decreasing
 
 
+def test_shap_values_shared_out_over_processes_are_those_of_one(models, data):
+    model = models["axial_stress"]["random"]
+    alone, used = learning.shap_values(model, data, TINY)
+    shared, used_shared = learning.shap_values(model, data, TINY, n_jobs=3)
+    np.testing.assert_array_equal(shared, alone)
+    pd.testing.assert_frame_equal(used_shared, used)
+
+
 # ---------------------------------------------------------------- scores
 
 def test_repeated_split_scores_match_a_hand_computation(data, models):

@@ -635,15 +635,21 @@ def coverage_table(models, table: pd.DataFrame) -> pd.DataFrame:
 
 # ---------------------------------------------------------------- SHAP
 
-def shap_values(model, X: pd.DataFrame, settings: LearningSettings | None = None):
+def _tree_shap(estimator, X: pd.DataFrame) -> np.ndarray:
+    import shap  # heavy import, only when needed
+
+    return np.asarray(shap.TreeExplainer(estimator).shap_values(X), dtype=float)
+
+
+def shap_values(model, X: pd.DataFrame, settings: LearningSettings | None = None, n_jobs: int = 1):
     """SHAP values of ``model`` (TrainedModel or fitted forest) on ``X``.
 
     At most ``settings.shap_samples`` rows are explained, a seeded subsample
     kept in the original row order.  Returns ``(values, X_used)`` with
-    ``values`` of shape (rows, features) in the target's unit.
+    ``values`` of shape (rows, features) in the target's unit.  A row's
+    values do not depend on the other rows, so ``n_jobs`` processes explain
+    a share of the rows each.
     """
-    import shap  # heavy import, only when needed
-
     if isinstance(model, TrainedModel):
         estimator, features = model.estimator, list(model.features)
         settings = settings or model.settings
@@ -656,8 +662,10 @@ def shap_values(model, X: pd.DataFrame, settings: LearningSettings | None = None
     if len(X_used) > settings.shap_samples:
         rng = np.random.default_rng(settings.seed)
         X_used = X_used.iloc[np.sort(rng.choice(len(X_used), settings.shap_samples, replace=False))]
-    values = shap.TreeExplainer(estimator).shap_values(X_used)
-    return np.asarray(values, dtype=float), X_used
+    shares = np.array_split(np.arange(len(X_used)), max(1, min(n_jobs, len(X_used))))
+    values = joblib.Parallel(n_jobs=n_jobs)(joblib.delayed(_tree_shap)(estimator, X_used.iloc[rows])
+                                            for rows in shares)
+    return np.concatenate(values), X_used
 
 
 def save_explanation(model: TrainedModel, values: np.ndarray, rows: pd.DataFrame, path) -> Path:

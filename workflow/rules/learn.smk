@@ -29,6 +29,7 @@ rule shap:
         "logs/shap/{design}/{features}/{target}.log",
     benchmark:
         "benchmarks/shap/{design}/{features}/{target}.tsv"
+    threads: 2
     script:
         "../scripts/shap.py"
 

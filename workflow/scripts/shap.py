@@ -14,5 +14,5 @@ rows = learning.learning_rows(
     model.features,
     model.settings.rows,
 )
-values, explained = learning.shap_values(model, rows)
+values, explained = learning.shap_values(model, rows, n_jobs=snakemake.threads)
 learning.save_explanation(model, values, explained, snakemake.output.values)
