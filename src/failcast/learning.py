@@ -91,7 +91,7 @@ class LearningSettings:
     failure: str = _learning_default("failure")  # a key of macro.FAILURE_DEFINITIONS
     rows: str = _learning_default("rows")  # "until_failure" or "all"
     coverage: float = _learning_default("coverage")  # nominal coverage of the intervals
-    n_jobs: int = 1  # forests fitted at once, one per process
+    n_jobs: int = 1  # processes fitting forests at once (threads, for a single forest)
 
     def __post_init__(self):
         if not 0.0 < self.test_fraction < 1.0:
@@ -294,6 +294,11 @@ def metrics_of(actual, predicted) -> dict:
             "mse": float(mean_squared_error(actual, predicted))}
 
 
+def tree_count(params: dict) -> int:
+    """The trees of a forest of ``params``: its ``n_estimators``, or scikit-learn's default."""
+    return params.get("n_estimators", RandomForestRegressor().n_estimators)
+
+
 def forest(params: dict, seed: int, n_jobs: int = 1) -> RandomForestRegressor:
     """A seeded forest; its trees do not depend on ``n_jobs``."""
     return RandomForestRegressor(**params, random_state=seed, n_jobs=n_jobs)
@@ -314,9 +319,8 @@ def split_predictions(df: pd.DataFrame, target: str, params: dict, features, spl
     per process, ``settings.n_jobs`` at a time: many small forests keep two
     processes busier than two threads share one forest."""
     X, y = df[list(features)], df[target].to_numpy(dtype=float)
-    size = params.get("n_estimators", RandomForestRegressor().n_estimators)
     grown = joblib.Parallel(n_jobs=settings.n_jobs)(
-        joblib.delayed(_predictions_as_forest_grows)(params, [size], settings.seed,
+        joblib.delayed(_predictions_as_forest_grows)(params, [tree_count(params)], settings.seed,
                                                      X.iloc[fit], y[fit], X.iloc[predict])
         for fit, predict in splits)
     return [per_size[0] for per_size in grown]
@@ -413,11 +417,10 @@ def grid_search(df: pd.DataFrame, target: str, features, folds: list,
     must partition the rows.  What GridSearchCV selects, to the bit, for less work:
     the points that differ only in ``n_estimators`` share one growing forest per fold."""
     candidates = list(ParameterGrid(settings.grid))
-    default_size = RandomForestRegressor().n_estimators
     groups: dict = {}  # the parameters besides n_estimators -> [(size, candidate index)]
     for index, params in enumerate(candidates):
         others = tuple(sorted((k, v) for k, v in params.items() if k != "n_estimators"))
-        groups.setdefault(others, []).append((params.get("n_estimators", default_size), index))
+        groups.setdefault(others, []).append((tree_count(params), index))
     X, y = df[list(features)], df[target].to_numpy(dtype=float)
     tasks = [(others, sorted({size for size, _ in members}), fit, validate)
              for others, members in groups.items() for fit, validate in folds]
