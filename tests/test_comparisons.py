@@ -86,11 +86,12 @@ def test_splits_whose_held_out_rows_overlap_are_each_predicted_by_their_own_fore
             alone, = comparisons.held_out_predictions(variant, data, "axial_stress", params,
                                                       [(fit, test)], SETTINGS)
             np.testing.assert_array_equal(values, alone)
-        pooled_alone = learning.fitted(params, data.iloc[splits[1][0]], comparisons.FEATURES,
-                                       "axial_stress", SETTINGS.seed)
         if variant == "pooled":
-            np.testing.assert_array_equal(
-                predicted[1], pooled_alone.predict(data.iloc[splits[1][1]][comparisons.FEATURES]))
+            fit, test = splits[1]
+            direct = learning.fitted(params, data.iloc[fit], comparisons.FEATURES, "axial_stress",
+                                     SETTINGS.seed)
+            np.testing.assert_array_equal(predicted[1],
+                                          direct.predict(data.iloc[test][comparisons.FEATURES]))
 
 
 def test_dimensionless_predictions_convert_back_from_what_is_known():

@@ -312,7 +312,8 @@ def test_conformal_intervals_reach_their_coverage_on_exchangeable_groups():
     settings = LearningSettings(folds=5, seed=0, coverage=0.9)
     params = {"n_estimators": 50, "min_samples_leaf": 5}
     width = learning.conformal_halfwidth(
-        train.y, learning.out_of_fold(train, "y", params, features, settings, "group_kfold"),
+        train.y, learning.out_of_fold(train, "y", params, features,
+                                      learning.cv_folds(train, "group_kfold", settings), settings),
         settings.coverage)
     model = learning.fitted(params, train, features, "y", 0)
     error = np.abs(new.y - model.predict(new[features]))

@@ -356,10 +356,10 @@ def _rows_with(rows: pd.DataFrame, actual, predicted) -> pd.DataFrame:
     return out
 
 
-def out_of_fold(df: pd.DataFrame, target: str, params: dict, features, settings: LearningSettings,
-                kind: str) -> np.ndarray:
-    """Each row predicted by a forest of ``params`` fitted on the other folds of ``kind``."""
-    folds = cv_folds(df, kind, settings)
+def out_of_fold(df: pd.DataFrame, target: str, params: dict, features, folds: list,
+                settings: LearningSettings) -> np.ndarray:
+    """Each row predicted by a forest of ``params`` fitted on the other ``folds``
+    (a partition of the rows, as ``cv_folds`` makes)."""
     predicted = np.empty(len(df))
     for (_, validate), part in zip(folds, split_predictions(df, target, params, features, folds,
                                                             settings)):
@@ -473,15 +473,15 @@ def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
     _check_protocol(protocol)
     features = feature_list(feature_set)
     df = learning_rows(train_df, target, features, settings.rows)
-    folds = cv_folds(df, protocol, settings)
-    search = grid_search(df, target, features, folds, settings)
+    folds = {kind: cv_folds(df, kind, settings) for kind in CV_KINDS}
+    search = grid_search(df, target, features, folds[_SEARCH_FOLDS[protocol]], settings)
     params = search.best_params
     test_scores, holdout = repeated_split_scores(df, target, protocol, params, features, settings)
     # the search has already predicted its own folds with the best parameters
     predicted = {_SEARCH_FOLDS[protocol]: search.best_out_of_fold}
     for kind in CV_KINDS:
         if kind not in predicted:
-            predicted[kind] = out_of_fold(df, target, params, features, settings, kind)
+            predicted[kind] = out_of_fold(df, target, params, features, folds[kind], settings)
     actual = df[target].to_numpy(dtype=float)
     return TrainedModel(
         target=target, protocol=protocol, feature_set=feature_set, features=tuple(features),
@@ -489,8 +489,7 @@ def train_and_score(train_df: pd.DataFrame, target: str, protocol: str,
         best_params=params,
         grid_r2_spread=float(np.max(search.mean_r2) - np.median(search.mean_r2)),
         test_scores=test_scores,
-        cv_scores={kind: fold_scores(actual, predicted[kind], cv_folds(df, kind, settings))
-                   for kind in CV_KINDS},
+        cv_scores={kind: fold_scores(actual, predicted[kind], folds[kind]) for kind in CV_KINDS},
         holdout=holdout,
         interval_halfwidth=conformal_halfwidth(actual, predicted["group_kfold"], settings.coverage),
         train_rows=len(df), train_runs=tuple(sorted(df["run"].astype(str).unique())),
