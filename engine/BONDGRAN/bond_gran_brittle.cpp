@@ -102,8 +102,23 @@ template <class T> inline void column_put(double *values, int rows, int n, const
   for (size_t k = 0; k < sizeof(T)/sizeof(double); k++) values[k*rows + n] = members[k];
 }
 
-/* What the force loop reads of one atom, copied into columns (one per
-   member, one row per local and ghost atom) at every evaluation. */
+/* Record i of an array of records T made of doubles only, reached member
+   by member as in column_get. */
+template <class T> inline void row_get(const double *values, int i, T &record)
+{
+  column_get(&values[(size_t) i*(sizeof(T)/sizeof(double))],1,0,record);
+}
+
+template <class T> inline void row_put(double *values, int i, const T &record)
+{
+  column_put(&values[(size_t) i*(sizeof(T)/sizeof(double))],1,0,record);
+}
+
+/* What the force loop reads of one atom, copied into a row per local and
+   ghost atom at every evaluation.  A bond's far end may lie anywhere among
+   the atoms: its row costs one or two cache lines, where columns cost one
+   per member (the 62.7k-particle sample ran 1.10x faster so; its states
+   outgrow the second-level cache). */
 struct AtomState {
   double x[3], v[3], omega[3];
 };
@@ -279,22 +294,22 @@ inline void end_loads(const PairMotion &m, const BondLoads &elastic, const BondL
 }
 
 /* The count bonds of the list from entry first on: each one's outcome from
-   its atoms' states (in columns of AtomState, natoms rows), its terms and its
-   springs' loads (in columns of rows entries), into columns of BondOutcome of
-   BOND_BLOCK rows; the springs' new loads replace the old.  Nothing here is
-   written that another bond reads, and there are no branches, so the
-   compiler evaluates several bonds per instruction; broken bonds are
-   evaluated too and their outcome is ignored. */
+   its atoms' states (rows of AtomState), its terms and its springs' loads
+   (in columns of rows entries), into columns of BondOutcome of BOND_BLOCK
+   rows; the springs' new loads replace the old.  Nothing here is written
+   that another bond reads, and there are no branches, so the compiler
+   evaluates several bonds per instruction; broken bonds are evaluated too
+   and their outcome is ignored. */
 void evaluate_bonds(int first, int count, int rows, const int *end_a, const int *end_b,
-                    int natoms, const double *states, const double *terms, double dt,
+                    const double *states, const double *terms, double dt,
                     double bending_factor, double *springs, double *outcomes)
 {
 #pragma GCC ivdep
   for (int block_row = 0; block_row < count; block_row++) {
     const int n = first + block_row;
     AtomState a, b;
-    column_get(states,natoms,end_a[n],a);
-    column_get(states,natoms,end_b[n],b);
+    row_get(states,end_a[n],a);
+    row_get(states,end_b[n],b);
     BondTerms k;
     column_get(terms,rows,n,k);
     PairMotion motion;
@@ -769,13 +784,13 @@ void BondGranBrittle::compute(int eflag, int vflag)
       state.v[c] = v[i][c];
       state.omega[c] = omega[i][c];
     }
-    column_put(&atom_states[0],nall,i,state);
+    row_put(&atom_states[0],i,state);
   }
   outcomes.resize((size_t) BOND_BLOCK*sizeof(BondOutcome)/sizeof(double));
   bool broke_here = false;
   for (int first = 0; first < nbondlist; first += BOND_BLOCK) {
     const int count = std::min(BOND_BLOCK,nbondlist - first);
-    evaluate_bonds(first,count,nbondlist,&ends_a[0],&ends_b[0],nall,&atom_states[0],&terms[0],
+    evaluate_bonds(first,count,nbondlist,&ends_a[0],&ends_b[0],&atom_states[0],&terms[0],
                    dt,bending_factor,&spring_loads[0],&outcomes[0]);
     broke_here |= apply_outcomes(first,count);
   }

@@ -110,7 +110,7 @@ class BondGranBrittle : public Bond {
   // loop, and written back to the store only by springs_to_store
   std::vector<double> spring_loads;
   bigint springs_build;
-  // what the force loop reads of the atoms, in columns (AtomState); its
+  // what the force loop reads of the atoms, a row per atom (AtomState); its
   // outcomes for one block of bonds, in columns (BondOutcome)
   std::vector<double> atom_states, outcomes;
   void prepare_bonds();
