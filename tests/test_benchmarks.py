@@ -1,4 +1,4 @@
-"""The engine benchmark's bookkeeping, on a log and on costs whose answer is known."""
+"""The engine benchmark's bookkeeping, on a log, on costs whose answer is known, and on a deck one engine runs twice."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ import pytest
 
 from failcast import benchmarks
 from failcast.loop_timers import cost_per_particle_step, loop_segments
+from failcast.simulation import run_compression
+from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 LOG = """\
 Loop time of 4.27e-07 on 1 procs for 0 steps with 1000 atoms
@@ -33,10 +35,13 @@ def test_cost_counts_every_rank_as_a_core(tmp_path):
 
 
 def _costs_by_engine(seen):
-    """Stands in for a run of the dense cylinder: a cost per particle-step that
-    only says which engine ran, and the cores the run's thread was allowed."""
+    """Stands in for a run of the dense cylinder: a cost per particle-step and
+    checkpoints that only say which engine ran, and the cores the run's thread
+    was allowed."""
     def run(folder, loading, binary, sample_file):
         seen.append((binary, sorted(os.sched_getaffinity(0))))
+        folder.mkdir(parents=True)
+        (folder / "checkpoints.txt").write_text(f"step stress\n1000 {binary}\n")
         cost = 0.3 if binary is not None else 0.1
         return {"us_per_particle_step_before_peak": cost,
                 "us_per_particle_step_after_peak": 2 * cost}
@@ -56,6 +61,7 @@ def test_side_by_side_pins_each_run_to_its_own_core_and_swaps_them(tmp_path, mon
         assert (Path("/old/liggghts"), [row["baseline_core"]]) in seen
         assert (None, [row["this_core"]]) in seen
         assert row["speedup_before_peak"] == pytest.approx(3.0)
+        assert row["same_checkpoints"] is False
     assert report["speedup_after_peak_median"] == pytest.approx(3.0)
     # the pinning stays with the runs' threads
     assert sorted(os.sched_getaffinity(0))[:2] == cores
@@ -66,3 +72,22 @@ def test_side_by_side_refuses_a_single_core(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="need 2 cores"):
         benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=1,
                                 sample_file=tmp_path / "sample.data")
+
+
+def test_a_deck_run_side_by_side_by_one_engine_twice_prints_the_same_checkpoints(tmp_path, liggghts):
+    deck = tmp_path / "deck"
+    run_compression(deck, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, timeout=600)
+    report = benchmarks.side_by_side(tmp_path / "beside", liggghts, rounds=1, deck=deck)
+    (row,) = report["rounds"]
+    assert row["same_checkpoints"] is True
+    assert row["baseline_us_per_particle_step_whole_run"] > 0
+    assert row["this_us_per_particle_step_whole_run"] > 0
+    # the copies hold the deck, not what its run wrote, and rerun it to the same result
+    copy = tmp_path / "beside" / "round0_this"
+    assert not (copy / "macro.json").exists()
+    assert (copy / "checkpoints.txt").read_bytes() == (deck / "checkpoints.txt").read_bytes()
+
+
+def test_a_deck_benchmark_without_a_baseline_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="--side-by-side ROUNDS and a --baseline"):
+        benchmarks.engine_benchmark(tmp_path, [], side_by_side_rounds=2, deck=tmp_path)

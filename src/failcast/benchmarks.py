@@ -10,7 +10,11 @@ one change at a time up to the study's, and with ``--baseline BINARY``
 every speed-up is a ratio measured in one invocation.  With ``--side-by-side
 ROUNDS`` each baseline also runs beside this engine, both at the same time on
 a core each, swapping cores every round: where the machine's speed drifts
-between runs, the two runs of a round still see the same machine.
+between runs, the two runs of a round still see the same machine.  Each round
+also says whether the two runs printed bitwise the same checkpoints.  With
+``--deck FOLDER`` (a run's folder: its ``in.compression`` and what the deck
+reads, such as a ``failcast-bench scaling`` or a study run) the side-by-side
+rounds run copies of that deck instead of the cylinder, and nothing else runs.
 
 ``failcast-bench window`` runs the dense cylinder at the study's settings
 twice in one invocation, its window statistics (the ``memory`` features)
@@ -39,6 +43,7 @@ import argparse
 import dataclasses
 import json
 import os
+import shutil
 import statistics
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -149,11 +154,29 @@ def _children_cpu_seconds() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path) -> dict:
-    """``baseline`` and this engine at the cautious settings, run at the same
-    time, each pinned to a core of its own (the cores swapped every round),
-    ``rounds`` times: per round both costs before and after the peak and
-    their ratios (baseline over this engine), and the ratios' range."""
+# what a run writes into its folder, left out when a deck is copied to run again
+RUN_OUTPUTS = ("*.log", "checkpoints.*", "macro.json", "stop.json")
+
+
+def deck_costs(deck: Path, folder: Path, binary: Path | None) -> dict:
+    """The run folder ``deck`` copied to ``folder`` and its ``in.compression`` run
+    again on one rank: the loop timers' cost per particle-step over the run but
+    its first checkpoint interval (which holds the first neighbour build)."""
+    if folder.exists():
+        shutil.rmtree(folder)
+    shutil.copytree(deck, folder, ignore=shutil.ignore_patterns(*RUN_OUTPUTS))
+    log = engine.run_deck(folder / "in.compression", binary=binary)
+    return {"us_per_particle_step_whole_run": round(cost_per_particle_step(loop_segments(log)[1:]), 4)}
+
+
+def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path | None = None,
+                 deck: Path | None = None) -> dict:
+    """``baseline`` and this engine run at the same time, each pinned to a core of
+    its own (the cores swapped every round), ``rounds`` times: the dense cylinder
+    (packed in ``sample_file``) at the cautious settings, or copies of the run
+    folder ``deck``.  Per round both costs (before and after the peak, or over
+    the deck's whole run), their ratios (baseline over this engine), and whether
+    both printed bitwise the same checkpoints; and the ratios' range."""
     cores = sorted(os.sched_getaffinity(0))[:2]
     if len(cores) < 2:
         raise ValueError("side-by-side runs need 2 cores; this process may use "
@@ -162,28 +185,45 @@ def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path) -
     def pinned(run_folder: Path, binary: Path | None, core: int) -> dict:
         # the affinity of this thread, which the engine's process inherits
         os.sched_setaffinity(0, {core})
+        if deck is not None:
+            return deck_costs(deck, run_folder, binary)
         return loop_costs(run_folder, CAUTIOUS_SETTINGS, binary, sample_file)
 
+    phases = ("whole_run",) if deck is not None else ("before_peak", "after_peak")
     per_round = []
     for number in range(rounds):
         cores_now = cores if number % 2 == 0 else cores[::-1]
+        folders = folder / f"round{number}_baseline", folder / f"round{number}_this"
         with ThreadPoolExecutor(max_workers=2) as pool:
-            theirs = pool.submit(pinned, folder / f"round{number}_baseline", baseline, cores_now[0])
-            ours = pool.submit(pinned, folder / f"round{number}_this", None, cores_now[1])
+            theirs = pool.submit(pinned, folders[0], baseline, cores_now[0])
+            ours = pool.submit(pinned, folders[1], None, cores_now[1])
             theirs, ours = theirs.result(), ours.result()
-        row = {"baseline_core": cores_now[0], "this_core": cores_now[1]}
-        for phase in ("before_peak", "after_peak"):
+        row = {"baseline_core": cores_now[0], "this_core": cores_now[1],
+               "same_checkpoints": _same_file(*(f / "checkpoints.txt" for f in folders))}
+        for phase in phases:
             key = f"us_per_particle_step_{phase}"
             row[f"baseline_{key}"], row[f"this_{key}"] = theirs[key], ours[key]
             row[f"speedup_{phase}"] = round(theirs[key] / ours[key], 3)
         per_round.append(row)
     summary = {f"speedup_{phase}_{name}": round(reduce([r[f"speedup_{phase}"] for r in per_round]), 3)
-               for phase in ("before_peak", "after_peak")
+               for phase in phases
                for name, reduce in (("min", min), ("median", statistics.median), ("max", max))}
     return {"baseline": str(baseline), "rounds": per_round, **summary}
 
 
-def engine_benchmark(folder: Path, baselines: list[Path] = (), side_by_side_rounds: int = 0) -> dict:
+def _same_file(first: Path, second: Path) -> bool:
+    return first.exists() and second.exists() and first.read_bytes() == second.read_bytes()
+
+
+def engine_benchmark(folder: Path, baselines: list[Path] = (), side_by_side_rounds: int = 0,
+                     deck: Path | None = None) -> dict:
+    if deck is not None:
+        if not side_by_side_rounds or not baselines:
+            raise ValueError("--deck runs side by side only: give --side-by-side ROUNDS and a --baseline")
+        return {"deck": str(deck),
+                "side_by_side": [side_by_side(folder / f"side_by_side{index}", binary,
+                                              side_by_side_rounds, deck=deck)
+                                 for index, binary in enumerate(baselines)]}
     variants = [(f"baseline {binary}, cautious settings", CAUTIOUS_SETTINGS, binary)
                 for binary in baselines]
     variants += [(f"this engine, {name}", loading, None) for name, loading in SETTINGS_STEPS]
@@ -258,6 +298,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--side-by-side", type=int, default=0, metavar="ROUNDS",
                         help="engine: also run each baseline and this engine at the same time, "
                              "a core each, ROUNDS times (the cores swapped every round)")
+    parser.add_argument("--deck", type=Path, default=None, metavar="FOLDER",
+                        help="engine: run the side-by-side rounds on copies of this run folder's "
+                             "in.compression (and nothing else) instead of the dense cylinder")
     parser.add_argument("--config", type=Path, default=configuration.DEFAULT_CONFIG,
                         help="packing: the config whose rocks, seed and GenGeo settings are used")
     parser.add_argument("--rock", action="append", default=None,
@@ -279,7 +322,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     args.folder = args.folder or Path("results/benchmarks") / args.benchmark
     if args.benchmark == "engine":
-        report = engine_benchmark(args.folder, args.baseline, args.side_by_side)
+        report = engine_benchmark(args.folder, args.baseline, args.side_by_side, args.deck)
     elif args.benchmark == "window":
         report = window_benchmark(args.folder)
     elif args.benchmark == "stability":
