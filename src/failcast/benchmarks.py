@@ -52,7 +52,7 @@ from pathlib import Path
 from failcast import config as configuration
 from failcast import engine
 from failcast.atomic import write_text
-from failcast.loop_timers import cost_per_particle_step, loop_segments
+from failcast.loop_timers import cost_per_particle_step, loop_segments, steady_segments
 from failcast.macro import MacroError
 from failcast.packers import PACKERS
 from failcast.packing_bench import packing_benchmark
@@ -160,13 +160,13 @@ RUN_OUTPUTS = ("*.log", "checkpoints.*", "macro.json", "stop.json")
 
 def deck_costs(deck: Path, folder: Path, binary: Path | None) -> dict:
     """The run folder ``deck`` copied to ``folder`` and its ``in.compression`` run
-    again on one rank: the loop timers' cost per particle-step over the run but
-    its first checkpoint interval (which holds the first neighbour build)."""
+    again on one rank: the loop timers' cost per particle-step over its steady
+    segments."""
     if folder.exists():
         shutil.rmtree(folder)
     shutil.copytree(deck, folder, ignore=shutil.ignore_patterns(*RUN_OUTPUTS))
     log = engine.run_deck(folder / "in.compression", binary=binary)
-    return {"us_per_particle_step_whole_run": round(cost_per_particle_step(loop_segments(log)[1:]), 4)}
+    return {"us_per_particle_step_whole_run": round(cost_per_particle_step(steady_segments(log)), 4)}
 
 
 def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path | None = None,

@@ -20,6 +20,11 @@ def loop_segments(log: Path) -> list[dict]:
     return segments
 
 
+def steady_segments(log: Path) -> list[dict]:
+    """The timed segments of a log but its first, which holds the first neighbour build."""
+    return loop_segments(log)[1:]
+
+
 def cost_per_particle_step(segments: list[dict]) -> float:
     """Microseconds of one core per particle and step, over the given segments."""
     core_seconds = sum(s["seconds"] * s["ranks"] for s in segments)

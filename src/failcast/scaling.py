@@ -40,7 +40,7 @@ import pandas as pd
 from failcast import engine
 from failcast.atomic import write_text
 from failcast.calibration import rock_micro
-from failcast.loop_timers import cost_per_particle_step, loop_segments
+from failcast.loop_timers import cost_per_particle_step, steady_segments
 from failcast.parameters import run_parameters
 from failcast.progress import CheckpointProgress
 from failcast.simulation import pack_sample, render_compression_deck, sample_statistics
@@ -126,7 +126,7 @@ def timed_steps(folder: Path, data_file: Path, sample, micro, loading, ranks: in
     if len(memory.peaks) != ranks:
         raise engine.EngineError(f"memory of {len(memory.peaks)} engine process(es) sampled, "
                                  f"expected {ranks}: the run in {folder} ended too soon to measure")
-    segments = loop_segments(log)[1:]
+    segments = steady_segments(log)
     core_cost = cost_per_particle_step(segments)
     return {
         "particles": stats["particles"], "bonds": stats["bonds"], "ranks": ranks,
