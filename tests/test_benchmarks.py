@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -91,3 +94,80 @@ def test_a_deck_run_side_by_side_by_one_engine_twice_prints_the_same_checkpoints
 def test_a_deck_benchmark_without_a_baseline_is_refused(tmp_path):
     with pytest.raises(ValueError, match="--side-by-side ROUNDS and a --baseline"):
         benchmarks.engine_benchmark(tmp_path, [], side_by_side_rounds=2, deck=tmp_path)
+
+
+def _co_runner_pids() -> list[int]:
+    """The processes now running one of the contention benchmark's co-runners."""
+    codes = {code.encode() for code in benchmarks.CO_RUNNERS.values() if code}
+    pids = []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if any(code in cmdline.read_bytes() for code in codes):
+                pids.append(int(cmdline.parent.name))
+        except OSError:  # the process ended while it was read
+            pass
+    return pids
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
+def test_contention_runs_the_deck_on_one_core_beside_each_co_runner_on_the_other(tmp_path, monkeypatch):
+    deck = tmp_path / "deck"
+    deck.mkdir()
+    (deck / "checkpoints.txt").write_text("step stress\n1000 1.0\n")
+    seen = []
+
+    def run(deck_folder, folder, binary):
+        seen.append((sorted(os.sched_getaffinity(0)),
+                     [sorted(os.sched_getaffinity(pid)) for pid in _co_runner_pids()]))
+        folder.mkdir(parents=True)
+        (folder / "checkpoints.txt").write_text("step stress\n1000 1.0\n" if len(seen) % 3 else "other\n")
+        return {"us_per_particle_step_whole_run": float(len(seen))}
+
+    monkeypatch.setattr(benchmarks, "deck_costs", run)
+    report = benchmarks.contention_benchmark(tmp_path / "runs", deck, rounds=2)
+    cores = sorted(os.sched_getaffinity(0))[:2]
+    # per round: alone, then beside one co-runner at a time, pinned to the other core
+    assert seen == [([cores[0]], []), ([cores[0]], [[cores[1]]]), ([cores[0]], [[cores[1]]])] * 2
+    assert [r["co_runner"] for r in report["runs"]] == list(benchmarks.CO_RUNNERS) * 2
+    assert report["median_us_per_particle_step"] == {"none": 2.5, "arithmetic": 3.5, "memory stream": 4.5}
+    assert report["median_against_none"]["memory stream"] == pytest.approx(1.8)
+    # the third run of each round printed other checkpoints than the deck's
+    assert [r["same_checkpoints"] for r in report["runs"]] == [True, True, False] * 2
+    assert report["all_same_checkpoints"] is False
+    assert _co_runner_pids() == []
+    assert sorted(os.sched_getaffinity(0))[:2] == cores
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
+def test_a_deck_run_beside_a_memory_stream_prints_the_deck_s_own_checkpoints(tmp_path, liggghts):
+    deck = tmp_path / "deck"
+    run_compression(deck, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, timeout=600)
+    report = benchmarks.contention_benchmark(tmp_path / "runs", deck, rounds=1)
+    assert report["all_same_checkpoints"] is True
+    assert all(cost > 0 for cost in report["median_us_per_particle_step"].values())
+    assert _co_runner_pids() == []
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
+def test_a_killed_contention_benchmark_leaves_no_co_runner_behind(tmp_path):
+    # the benchmark in a process of its own, its deck a wait, killed outright
+    # (no cleanup of its own runs) while a co-runner runs beside it
+    script = ("import sys, time\n"
+              "from pathlib import Path\n"
+              "from failcast import benchmarks\n"
+              "benchmarks.deck_costs = lambda deck, folder, binary: time.sleep(600)\n"
+              "benchmarks.CO_RUNNERS = {'arithmetic': benchmarks.CO_RUNNERS['arithmetic']}\n"
+              "benchmarks.contention_benchmark(Path(sys.argv[1]), Path(sys.argv[1]), rounds=1)\n")
+    benchmark = subprocess.Popen([sys.executable, "-c", script, str(tmp_path)])
+    try:
+        deadline = time.monotonic() + 60
+        while not _co_runner_pids() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert _co_runner_pids(), "no co-runner started"
+    finally:
+        benchmark.kill()
+        benchmark.wait()
+    deadline = time.monotonic() + 10
+    while _co_runner_pids() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert _co_runner_pids() == []

@@ -35,16 +35,24 @@ and with GenGeo and tabulates them side by side (``failcast.packing_bench``).
 ``failcast-bench scaling`` packs one rock at about 1k, 5k, 20k and 80k
 particles and reports the cost per particle-step and the memory per particle
 on 1 and 2 MPI ranks, and the parallel efficiency (``failcast.scaling``).
+
+``failcast-bench contention --deck FOLDER`` runs copies of a run folder's deck
+on one core while the other core does nothing, arithmetic alone, or reads
+streamed through memory, in interleaved rounds: how much of the engine's cost
+is set by the cache and memory it shares with whatever else runs on the host.
 """
 
 from __future__ import annotations
 
 import argparse
+import ctypes
 import dataclasses
 import json
 import os
 import shutil
+import signal
 import statistics
+import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -177,10 +185,7 @@ def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path | 
     folder ``deck``.  Per round both costs (before and after the peak, or over
     the deck's whole run), their ratios (baseline over this engine), and whether
     both printed bitwise the same checkpoints; and the ratios' range."""
-    cores = sorted(os.sched_getaffinity(0))[:2]
-    if len(cores) < 2:
-        raise ValueError("side-by-side runs need 2 cores; this process may use "
-                         f"{len(cores)}")
+    cores = _two_cores("side-by-side runs")
 
     def pinned(run_folder: Path, binary: Path | None, core: int) -> dict:
         # the affinity of this thread, which the engine's process inherits
@@ -211,8 +216,68 @@ def side_by_side(folder: Path, baseline: Path, rounds: int, sample_file: Path | 
     return {"baseline": str(baseline), "rounds": per_round, **summary}
 
 
+def _two_cores(what: str) -> list[int]:
+    cores = sorted(os.sched_getaffinity(0))[:2]
+    if len(cores) < 2:
+        raise ValueError(f"{what} need 2 cores; this process may use {len(cores)}")
+    return cores
+
+
 def _same_file(first: Path, second: Path) -> bool:
     return first.exists() and second.exists() and first.read_bytes() == second.read_bytes()
+
+
+# what runs on the other core while the deck runs: nothing; arithmetic in
+# registers (that core busy, the memory left alone); and reads streamed over
+# 256 MB, far past any cache (the last-level cache and memory bandwidth taken)
+CO_RUNNERS = {
+    "none": None,
+    "arithmetic": "while True: pass",
+    "memory stream": "import numpy as np\nbuffer = np.ones(2**25)\nwhile True: buffer.sum()",
+}
+
+
+def _dies_with_its_parent() -> None:
+    # run in the co-runner before it starts: a co-runner outliving a killed
+    # benchmark would keep a core busy for good
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
+def contention_benchmark(folder: Path, deck: Path, rounds: int) -> dict:
+    """Copies of the run folder ``deck`` on one core beside each co-runner of
+    ``CO_RUNNERS`` on the other, ``rounds`` times in turn (so the machine's drift
+    falls on all of them alike): each run's cost per particle-step, each
+    co-runner's median and its ratio to the lone runs' median, and whether every
+    run printed the deck's own checkpoints."""
+    if rounds < 1:
+        raise ValueError("contention needs --rounds of at least 1")
+    deck_core, other_core = _two_cores("contention runs")
+    runs = []
+    for number in range(rounds):
+        for name, code in CO_RUNNERS.items():
+            run_folder = folder / f"round{number}_{name.replace(' ', '_')}"
+            co_runner = (subprocess.Popen([sys.executable, "-c", code], preexec_fn=_dies_with_its_parent)
+                         if code else None)
+            try:
+                if co_runner:
+                    os.sched_setaffinity(co_runner.pid, {other_core})
+                os.sched_setaffinity(0, {deck_core})
+                cost = deck_costs(deck, run_folder, None)["us_per_particle_step_whole_run"]
+            finally:
+                os.sched_setaffinity(0, {deck_core, other_core})
+                if co_runner:
+                    co_runner.kill()
+                    co_runner.wait()
+            runs.append({"round": number, "co_runner": name, "us_per_particle_step": cost,
+                         "same_checkpoints": _same_file(deck / "checkpoints.txt",
+                                                        run_folder / "checkpoints.txt")})
+    medians = {name: statistics.median(r["us_per_particle_step"] for r in runs if r["co_runner"] == name)
+               for name in CO_RUNNERS}
+    return {"deck": str(deck), "runs": runs,
+            "median_us_per_particle_step": {name: round(cost, 4) for name, cost in medians.items()},
+            "median_against_none": {name: round(cost / medians["none"], 3) for name, cost in medians.items()},
+            "all_same_checkpoints": all(r["same_checkpoints"] for r in runs)}
 
 
 def engine_benchmark(folder: Path, baselines: list[Path] = (), side_by_side_rounds: int = 0,
@@ -289,7 +354,8 @@ def stability_benchmark(folder: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="failcast-bench", description=__doc__.split("\n")[0])
-    parser.add_argument("benchmark", choices=["engine", "window", "stability", "packing", "scaling"])
+    parser.add_argument("benchmark", choices=["engine", "window", "stability", "packing", "scaling",
+                                              "contention"])
     parser.add_argument("--folder", type=Path, default=None,
                         help="where the runs go (default results/benchmarks/<benchmark>)")
     parser.add_argument("--baseline", type=Path, action="append", default=[],
@@ -300,7 +366,10 @@ def main(argv: list[str] | None = None) -> int:
                              "a core each, ROUNDS times (the cores swapped every round)")
     parser.add_argument("--deck", type=Path, default=None, metavar="FOLDER",
                         help="engine: run the side-by-side rounds on copies of this run folder's "
-                             "in.compression (and nothing else) instead of the dense cylinder")
+                             "in.compression (and nothing else) instead of the dense cylinder; "
+                             "contention: the deck to run")
+    parser.add_argument("--rounds", type=int, default=6,
+                        help="contention: rounds of the deck beside each co-runner (default 6)")
     parser.add_argument("--config", type=Path, default=configuration.DEFAULT_CONFIG,
                         help="packing: the config whose rocks, seed and GenGeo settings are used")
     parser.add_argument("--rock", action="append", default=None,
@@ -325,6 +394,10 @@ def main(argv: list[str] | None = None) -> int:
         report = engine_benchmark(args.folder, args.baseline, args.side_by_side, args.deck)
     elif args.benchmark == "window":
         report = window_benchmark(args.folder)
+    elif args.benchmark == "contention":
+        if args.deck is None:
+            parser.error("contention needs --deck FOLDER")
+        report = contention_benchmark(args.folder, args.deck, args.rounds)
     elif args.benchmark == "stability":
         report = stability_benchmark(args.folder)
     elif args.benchmark == "scaling":
