@@ -124,6 +124,7 @@ def test_contention_runs_the_deck_on_one_core_beside_each_co_runner_on_the_other
         return {"us_per_particle_step_whole_run": float(len(seen))}
 
     monkeypatch.setattr(benchmarks, "deck_costs", run)
+    own_cores = os.sched_getaffinity(0)
     report = benchmarks.contention_benchmark(tmp_path / "runs", deck, rounds=2)
     cores = sorted(os.sched_getaffinity(0))[:2]
     # per round: alone, then beside one co-runner at a time, pinned to the other core
@@ -135,7 +136,8 @@ def test_contention_runs_the_deck_on_one_core_beside_each_co_runner_on_the_other
     assert [r["same_checkpoints"] for r in report["runs"]] == [True, True, False] * 2
     assert report["all_same_checkpoints"] is False
     assert _co_runner_pids() == []
-    assert sorted(os.sched_getaffinity(0))[:2] == cores
+    # this process is given back every core it had
+    assert os.sched_getaffinity(0) == own_cores
 
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")

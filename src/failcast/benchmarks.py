@@ -237,11 +237,17 @@ CO_RUNNERS = {
 }
 
 
-def _dies_with_its_parent() -> None:
-    # run in the co-runner before it starts: a co-runner outliving a killed
-    # benchmark would keep a core busy for good
-    PR_SET_PDEATHSIG = 1
-    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+PR_SET_PDEATHSIG = 1  # prctl(2): the signal a process gets when its parent ends
+
+
+def _co_runner(code: str, core: int) -> subprocess.Popen:
+    """``code`` in a Python process of its own, on ``core`` from its first step,
+    and killed when this process ends: a co-runner outliving a killed benchmark
+    would keep a core busy for good."""
+    def pinned_and_tied() -> None:
+        os.sched_setaffinity(0, {core})
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    return subprocess.Popen([sys.executable, "-c", code], preexec_fn=pinned_and_tied)
 
 
 def contention_benchmark(folder: Path, deck: Path, rounds: int) -> dict:
@@ -253,19 +259,18 @@ def contention_benchmark(folder: Path, deck: Path, rounds: int) -> dict:
     if rounds < 1:
         raise ValueError("contention needs --rounds of at least 1")
     deck_core, other_core = _two_cores("contention runs")
+    own_cores = os.sched_getaffinity(0)
     runs = []
     for number in range(rounds):
         for name, code in CO_RUNNERS.items():
             run_folder = folder / f"round{number}_{name.replace(' ', '_')}"
-            co_runner = (subprocess.Popen([sys.executable, "-c", code], preexec_fn=_dies_with_its_parent)
-                         if code else None)
+            co_runner = _co_runner(code, other_core) if code else None
             try:
-                if co_runner:
-                    os.sched_setaffinity(co_runner.pid, {other_core})
+                # the affinity of this thread, which the engine's process inherits
                 os.sched_setaffinity(0, {deck_core})
                 cost = deck_costs(deck, run_folder, None)["us_per_particle_step_whole_run"]
             finally:
-                os.sched_setaffinity(0, {deck_core, other_core})
+                os.sched_setaffinity(0, own_cores)
                 if co_runner:
                     co_runner.kill()
                     co_runner.wait()
