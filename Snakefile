@@ -4,7 +4,8 @@ from snakemake.utils import min_version
 min_version("8.10")
 
 
-configfile: "config/config.yaml"
+# the checkout's own config, wherever the working directory (--directory) is
+configfile: f"{workflow.basedir}/config/config.yaml"
 
 
 report: "workflow/report/workflow.rst"
@@ -17,6 +18,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/learn.smk"
 include: "workflow/rules/outputs.smk"
+include: "workflow/rules/events.smk"
 include: "workflow/rules/tradeoff.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/size_effect.smk"
@@ -26,6 +28,7 @@ rule all:
     default_target: True
     input:
         final_outputs("paper"),
+        rules.summary.output,
 
 
 # the generalisation design beside the paper's: `snakemake --cores 2 generalise`
@@ -33,6 +36,13 @@ rule generalise:
     input:
         final_outputs("generalise"),
         rules.design_comparison.output,
+
+
+# beside the study: the other feature sets, the definitions of failure, transfer
+# across rocks, every kind of cross validation: `snakemake --cores 2 compare`
+rule compare:
+    input:
+        compared_outputs("paper"),
 
 
 # one target per rock (paper design): `snakemake --cores 2 rock_rock1`
@@ -43,3 +53,7 @@ for rock_id in ROCKS:
             f"rock_{rock_id}"
         input:
             rock_outputs(rock_id),
+
+
+# a target that names no rule and no file is refused with the targets there are
+refuse_unknown_targets()

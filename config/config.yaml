@@ -111,20 +111,22 @@ sample:
   gap_tolerance: 0.05
   # GenGeo, the paper's packer, at settings whose counts come within a few per cent
   # of the paper's; the project's own packer makes 12-17 % fewer, larger grains
-  # (README, "Packing"; `failcast-bench packing`)
+  # (docs/packing.md; `failcast-bench packing`)
   packer: gengeo
   gengeo: {insert_fails: 10000, max_iterations: 1000, tolerance_mm: 1.0e-6, old_seeding: true}
 
 loading:
   platen_speed: 0.1
   ramp_steps: 2000
-  dt_fraction: 0.7   # 1.0 is faster but not robustly within the 2 % tolerance (README, "Run time against error")
+  dt_fraction: 0.7   # 1.0 is faster but not robustly within the 2 % tolerance (docs/tradeoff.md)
   dt_safety: 1.0     # runs stayed stable to 1.4x the critical estimate, broke down at 2x
   checkpoint_every: 1000
   skin_fraction: 0.5 # neighbor skin / r_min
   contact_delay: 1   # steps from a break to its pair's contact: the next one, as in ESyS-Particle
   stop_fraction: 0.6
-  bond_damping: 0.05
+  # the physics is ESyS-Particle's by the schema's defaults (platen_spring radius,
+  # platen_friction 0, lever_arm esys, breaking_step loaded, bond_damping 0,
+  # restitution 1, viscosity 0); docs/esys-validation.md measures each switch
 
 learning:
   test_fraction: 0.2
@@ -133,12 +135,12 @@ learning:
   seed: 0
   shap_samples: 1000
   repeats: 10             # seeded 80/20 splits: mean ± std of the test-set scores
-  failure: stress_below_80  # the rule of results/paper/tables/failure_definitions.md picks it (README)
+  failure: stress_below_80  # the rule of results/paper/tables/failure_definitions.md picks it (docs/learning.md)
   rows: until_failure     # the paper predicts until failure
   coverage: 0.9           # nominal coverage of the prediction intervals
 
 # `snakemake --cores 2 tradeoff`: run time against error (not part of the study)
-benchmark:
+tradeoff:
   rock: rock1
   tolerance: 0.02
   # E and UCS against this run; features against its knobs at the point's platen speed
@@ -159,6 +161,8 @@ benchmark:
 # `snakemake --cores 2 size_effect`: rock 1 at 1x, 1.5x, 2x and 3.75x its linear size
 # (not part of the study); section `size_effect` keeps the schema's defaults here.
 
-# `snakemake --cores 2 esys_validation`: one sample in failcast's LIGGGHTS and in
-# ESyS-Particle side by side (not part of the study; installs ESyS with apt-get).
-# Its settings, section `validation`, keep the schema's defaults here.
+# `snakemake --cores 2 esys_validation`: samples in failcast's LIGGGHTS (the study's own
+# settings) and in ESyS-Particle side by side, and `esys_switches`, the switches from
+# the former study's physics to ESyS-Particle's one at a time (not part of the study;
+# installs ESyS with apt-get). Their settings, section `validation`, keep the schema's
+# defaults here.

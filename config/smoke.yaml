@@ -1,6 +1,6 @@
 # Smoke profile: the whole DAG on tiny samples in a few minutes (CI).
 # Merged over config/config.yaml by `--configfile config/smoke.yaml` (profiles/smoke);
-# each top-level section given here replaces the default one.
+# its keys are merged over the default config key by key, as Snakemake merges config files.
 sample:
   seed: 1
   gap_tolerance: 0.05
@@ -32,7 +32,7 @@ learning:
 
 # `snakemake --profile profiles/smoke tradeoff`: one value per knob on two
 # packings, to exercise the target; far too small to recommend anything
-benchmark:
+tradeoff:
   rock: rock1
   tolerance: 0.02
   reference: {dt_fraction: 0.2, platen_speed: 0.05, checkpoint_every: 200}
@@ -53,3 +53,6 @@ size_effect:
   rock: rock1
   sizes: [{scale: 1.0, seeds: 2}, {scale: 1.5, seeds: 1}]
   ranks: 2
+
+# a tiny run's few dozen events: shorter sliding windows than the study's 100
+events: {radius: 2.0, window: 1.0, sliding_events: 30, min_events: 10}

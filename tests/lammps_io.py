@@ -18,7 +18,7 @@ def read_dump_frames(path: Path) -> dict[int, pd.DataFrame]:
             step = int(lines[i + 1])
             count = int(lines[i + 3])
             columns = lines[i + 8].split()[2:]
-            rows = [line.split() for line in lines[i + 9:i + 9 + count]]
+            rows = [line.split() for line in lines[i + 9 : i + 9 + count]]
             frame = pd.DataFrame(np.array(rows, dtype=float), columns=columns)
             frame["id"] = frame["id"].astype(int)
             frames[step] = frame.set_index("id").sort_index()
@@ -36,7 +36,7 @@ def read_thermo(log: Path) -> pd.DataFrame:
         if line.split()[:1] == ["Step"]:
             header = line.split()
             rows = []
-            for row in lines[n + 1:]:
+            for row in lines[n + 1 :]:
                 words = row.split()
                 if len(words) != len(header):
                     break

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from failcast import benchmarks
-from failcast.loop_timers import cost_per_particle_step, loop_segments
+from failcast.bench import contention
+from failcast.bench import engine as engine_bench
+from failcast.engine.loop_timers import cost_per_particle_step, loop_segments
 from failcast.simulation import run_compression
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
@@ -41,25 +42,33 @@ def _costs_by_engine(seen):
     """Stands in for a run of the dense cylinder: a cost per particle-step and
     checkpoints that only say which engine ran, and the cores the run's thread
     was allowed."""
+
     def run(folder, loading, binary, sample_file):
         seen.append((binary, sorted(os.sched_getaffinity(0))))
         folder.mkdir(parents=True)
         (folder / "checkpoints.txt").write_text(f"step stress\n1000 {binary}\n")
         cost = 0.3 if binary is not None else 0.1
-        return {"us_per_particle_step_before_peak": cost,
-                "us_per_particle_step_after_peak": 2 * cost}
+        return {
+            "us_per_particle_step_before_peak": cost,
+            "us_per_particle_step_after_peak": 2 * cost,
+        }
+
     return run
 
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
 def test_side_by_side_pins_each_run_to_its_own_core_and_swaps_them(tmp_path, monkeypatch):
     seen = []
-    monkeypatch.setattr(benchmarks, "loop_costs", _costs_by_engine(seen))
-    report = benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=3,
-                                     sample_file=tmp_path / "sample.data")
+    monkeypatch.setattr(engine_bench, "loop_costs", _costs_by_engine(seen))
+    report = engine_bench.side_by_side(
+        tmp_path, Path("/old/liggghts"), rounds=3, sample_file=tmp_path / "sample.data"
+    )
     cores = sorted(os.sched_getaffinity(0))[:2]
     assert [(r["baseline_core"], r["this_core"]) for r in report["rounds"]] == [
-        (cores[0], cores[1]), (cores[1], cores[0]), (cores[0], cores[1])]
+        (cores[0], cores[1]),
+        (cores[1], cores[0]),
+        (cores[0], cores[1]),
+    ]
     for row in report["rounds"]:
         assert (Path("/old/liggghts"), [row["baseline_core"]]) in seen
         assert (None, [row["this_core"]]) in seen
@@ -71,16 +80,19 @@ def test_side_by_side_pins_each_run_to_its_own_core_and_swaps_them(tmp_path, mon
 
 
 def test_side_by_side_refuses_a_single_core(tmp_path, monkeypatch):
-    monkeypatch.setattr(benchmarks.os, "sched_getaffinity", lambda pid: {0})
+    monkeypatch.setattr(engine_bench.os, "sched_getaffinity", lambda pid: {0})
     with pytest.raises(ValueError, match="need 2 cores"):
-        benchmarks.side_by_side(tmp_path, Path("/old/liggghts"), rounds=1,
-                                sample_file=tmp_path / "sample.data")
+        engine_bench.side_by_side(
+            tmp_path, Path("/old/liggghts"), rounds=1, sample_file=tmp_path / "sample.data"
+        )
 
 
-def test_a_deck_run_side_by_side_by_one_engine_twice_prints_the_same_checkpoints(tmp_path, liggghts):
+def test_a_deck_run_side_by_side_by_one_engine_twice_prints_the_same_checkpoints(
+    tmp_path, liggghts
+):
     deck = tmp_path / "deck"
     run_compression(deck, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, timeout=600)
-    report = benchmarks.side_by_side(tmp_path / "beside", liggghts, rounds=1, deck=deck)
+    report = engine_bench.side_by_side(tmp_path / "beside", liggghts, rounds=1, deck=deck)
     (row,) = report["rounds"]
     assert row["same_checkpoints"] is True
     assert row["baseline_us_per_particle_step_whole_run"] > 0
@@ -93,12 +105,12 @@ def test_a_deck_run_side_by_side_by_one_engine_twice_prints_the_same_checkpoints
 
 def test_a_deck_benchmark_without_a_baseline_is_refused(tmp_path):
     with pytest.raises(ValueError, match="--side-by-side ROUNDS and a --baseline"):
-        benchmarks.engine_benchmark(tmp_path, [], side_by_side_rounds=2, deck=tmp_path)
+        engine_bench.engine_benchmark(tmp_path, [], side_by_side_rounds=2, deck=tmp_path)
 
 
 def _co_runner_pids() -> list[int]:
     """The processes now running one of the contention benchmark's co-runners."""
-    codes = {code.encode() for code in benchmarks.CO_RUNNERS.values() if code}
+    codes = {code.encode() for code in contention.CO_RUNNERS.values() if code}
     pids = []
     for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
         try:
@@ -110,27 +122,39 @@ def _co_runner_pids() -> list[int]:
 
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
-def test_contention_runs_the_deck_on_one_core_beside_each_co_runner_on_the_other(tmp_path, monkeypatch):
+def test_contention_runs_the_deck_on_one_core_beside_each_co_runner_on_the_other(
+    tmp_path, monkeypatch
+):
     deck = tmp_path / "deck"
     deck.mkdir()
     (deck / "checkpoints.txt").write_text("step stress\n1000 1.0\n")
     seen = []
 
     def run(deck_folder, folder, binary):
-        seen.append((sorted(os.sched_getaffinity(0)),
-                     [sorted(os.sched_getaffinity(pid)) for pid in _co_runner_pids()]))
+        seen.append(
+            (
+                sorted(os.sched_getaffinity(0)),
+                [sorted(os.sched_getaffinity(pid)) for pid in _co_runner_pids()],
+            )
+        )
         folder.mkdir(parents=True)
-        (folder / "checkpoints.txt").write_text("step stress\n1000 1.0\n" if len(seen) % 3 else "other\n")
+        (folder / "checkpoints.txt").write_text(
+            "step stress\n1000 1.0\n" if len(seen) % 3 else "other\n"
+        )
         return {"us_per_particle_step_whole_run": float(len(seen))}
 
-    monkeypatch.setattr(benchmarks, "deck_costs", run)
+    monkeypatch.setattr(contention, "deck_costs", run)
     own_cores = os.sched_getaffinity(0)
-    report = benchmarks.contention_benchmark(tmp_path / "runs", deck, rounds=2)
+    report = contention.contention_benchmark(tmp_path / "runs", deck, rounds=2)
     cores = sorted(os.sched_getaffinity(0))[:2]
     # per round: alone, then beside one co-runner at a time, pinned to the other core
     assert seen == [([cores[0]], []), ([cores[0]], [[cores[1]]]), ([cores[0]], [[cores[1]]])] * 2
-    assert [r["co_runner"] for r in report["runs"]] == list(benchmarks.CO_RUNNERS) * 2
-    assert report["median_us_per_particle_step"] == {"none": 2.5, "arithmetic": 3.5, "memory stream": 4.5}
+    assert [r["co_runner"] for r in report["runs"]] == list(contention.CO_RUNNERS) * 2
+    assert report["median_us_per_particle_step"] == {
+        "none": 2.5,
+        "arithmetic": 3.5,
+        "memory stream": 4.5,
+    }
     assert report["median_against_none"]["memory stream"] == pytest.approx(1.8)
     # the third run of each round printed other checkpoints than the deck's
     assert [r["same_checkpoints"] for r in report["runs"]] == [True, True, False] * 2
@@ -144,7 +168,7 @@ def test_contention_runs_the_deck_on_one_core_beside_each_co_runner_on_the_other
 def test_a_deck_run_beside_a_memory_stream_prints_the_deck_s_own_checkpoints(tmp_path, liggghts):
     deck = tmp_path / "deck"
     run_compression(deck, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, timeout=600)
-    report = benchmarks.contention_benchmark(tmp_path / "runs", deck, rounds=1)
+    report = contention.contention_benchmark(tmp_path / "runs", deck, rounds=1)
     assert report["all_same_checkpoints"] is True
     assert all(cost > 0 for cost in report["median_us_per_particle_step"].values())
     assert _co_runner_pids() == []
@@ -154,12 +178,14 @@ def test_a_deck_run_beside_a_memory_stream_prints_the_deck_s_own_checkpoints(tmp
 def test_a_killed_contention_benchmark_leaves_no_co_runner_behind(tmp_path):
     # the benchmark in a process of its own, its deck a wait, killed outright
     # (no cleanup of its own runs) while a co-runner runs beside it
-    script = ("import sys, time\n"
-              "from pathlib import Path\n"
-              "from failcast import benchmarks\n"
-              "benchmarks.deck_costs = lambda deck, folder, binary: time.sleep(600)\n"
-              "benchmarks.CO_RUNNERS = {'arithmetic': benchmarks.CO_RUNNERS['arithmetic']}\n"
-              "benchmarks.contention_benchmark(Path(sys.argv[1]), Path(sys.argv[1]), rounds=1)\n")
+    script = (
+        "import sys, time\n"
+        "from pathlib import Path\n"
+        "from failcast.bench import contention\n"
+        "contention.deck_costs = lambda deck, folder, binary: time.sleep(600)\n"
+        "contention.CO_RUNNERS = {'arithmetic': contention.CO_RUNNERS['arithmetic']}\n"
+        "contention.contention_benchmark(Path(sys.argv[1]), Path(sys.argv[1]), rounds=1)\n"
+    )
     benchmark = subprocess.Popen([sys.executable, "-c", script, str(tmp_path)])
     try:
         deadline = time.monotonic() + 60

@@ -17,8 +17,6 @@ from failcast.datafile import BondedSpheres, write_data_file
 from failcast.engine import EngineError, run_deck
 from lammps_io import read_dump_frames, read_thermo
 
-pytestmark = pytest.mark.engine
-
 
 @dataclass
 class Bond:
@@ -110,46 +108,55 @@ class PairDeck:
 
     def text(self):
         b = self.bond
-        return "\n".join([
-            "atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom 4",
-            "atom_modify map array",
-            "boundary f f f",
-            "newton off",
-            "communicate single vel yes",
-            "units si",
-            "hard_particles yes",
-            "read_data pair.data",
-            "neighbor 0.0005 bin",
-            "neigh_modify delay 0",
-            f"pair_style gran model {self.contact_model} tangential history",
-            "pair_coeff * *",
-            f"fix m1 all property/global youngsModulus peratomtype {b.E}",
-            f"fix m2 all property/global poissonsRatio peratomtype {b.nu}",
-            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
-            f"fix m4 all property/global coefficientFriction peratomtypepair 1 {b.friction}",
-            f"bond_style gran/brittle bending_factor {b.bending_factor} bond_radius {b.bond_radius} "
-            f"{self.style_options}",
-            f"bond_coeff 1 {b.E} {b.nu} {b.cohesion} {b.tan_phi} {self.bond_options}",
-            f"timestep {self.dt!r}",
-            "group one id 1",
-            "group two id 2",
-            "compute bb all bond/broken",
-            *self.computes,
-            "thermo_style custom step c_bb[1] c_bb[3] c_bb[4] " + " ".join(self.thermo_columns),
-            "thermo_modify format float %.16e",
-            "thermo 1",
-            "dump forces all custom 1 forces.dump id x y z fx fy fz tqx tqy tqz",
-            "dump_modify forces sort id format '%d" + " %.16e" * 9 + "'",
-            "run 0",
-            *self.loading,
-        ]) + "\n"
+        return (
+            "\n".join(
+                [
+                    "atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom 4",
+                    "atom_modify map array",
+                    "boundary f f f",
+                    "newton off",
+                    "communicate single vel yes",
+                    "units si",
+                    "hard_particles yes",
+                    "read_data pair.data",
+                    "neighbor 0.0005 bin",
+                    "neigh_modify delay 0",
+                    f"pair_style gran model {self.contact_model} tangential history",
+                    "pair_coeff * *",
+                    f"fix m1 all property/global youngsModulus peratomtype {b.E}",
+                    f"fix m2 all property/global poissonsRatio peratomtype {b.nu}",
+                    "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
+                    f"fix m4 all property/global coefficientFriction peratomtypepair 1 {b.friction}",
+                    f"bond_style gran/brittle bending_factor {b.bending_factor} bond_radius {b.bond_radius} "
+                    f"{self.style_options}",
+                    f"bond_coeff 1 {b.E} {b.nu} {b.cohesion} {b.tan_phi} {self.bond_options}",
+                    f"timestep {self.dt!r}",
+                    "group one id 1",
+                    "group two id 2",
+                    "compute bb all bond/broken",
+                    *self.computes,
+                    "thermo_style custom step c_bb[1] c_bb[3] c_bb[4] "
+                    + " ".join(self.thermo_columns),
+                    "thermo_modify format float %.16e",
+                    "thermo 1",
+                    "dump forces all custom 1 forces.dump id x y z fx fy fz tqx tqy tqz",
+                    "dump_modify forces sort id format '%d" + " %.16e" * 9 + "'",
+                    "run 0",
+                    *self.loading,
+                ]
+            )
+            + "\n"
+        )
 
     def run(self, folder):
         b = self.bond
         spheres = BondedSpheres(
             positions=np.array([[0.0, 0.0, 0.0], [b.L0, 0.0, 0.0]]),
-            radii=np.array([b.r1, b.r2]), density=b.density, bonds=np.array([[0, 1]]),
-            box=((-0.01, 0.01), (-0.01, 0.01), (-0.01, 0.01)))
+            radii=np.array([b.r1, b.r2]),
+            density=b.density,
+            bonds=np.array([[0, 1]]),
+            box=((-0.01, 0.01), (-0.01, 0.01), (-0.01, 0.01)),
+        )
         write_data_file(folder / "pair.data", spheres)
         deck = folder / "in.pair"
         deck.write_text(self.text())
@@ -165,7 +172,9 @@ def test_axial_stiffness_in_compression_has_no_contact_on_top(tmp_path, liggghts
     # compressed bonded particles overlap: a contact force would add to the bond's
     bond = Bond()
     shortening = 1.0e-7
-    frames, _ = PairDeck(bond, [f"displace_atoms two move {-shortening} 0 0", "run 1"]).run(tmp_path)
+    frames, _ = PairDeck(bond, [f"displace_atoms two move {-shortening} 0 0", "run 1"]).run(
+        tmp_path
+    )
     frame = last(frames)
     assert frame.loc[2, "fx"] == pytest.approx(bond.k_n * shortening, rel=1e-6)
     assert frame.loc[1, "fx"] == pytest.approx(-bond.k_n * shortening, rel=1e-6)
@@ -182,8 +191,7 @@ def test_axial_stiffness_under_tension(tmp_path, liggghts):
 
 
 @pytest.mark.parametrize("bond_radius", ["half_length", "mean_radius"])
-def test_a_gapped_bond_takes_its_radius_from_the_chosen_convention(tmp_path, liggghts,
-                                                                    bond_radius):
+def test_a_gapped_bond_takes_its_radius_from_the_chosen_convention(tmp_path, liggghts, bond_radius):
     # R = L0/2 (ESyS-Particle) is larger than the mean radius across a gap
     bond = Bond(gap=0.3e-3, bond_radius=bond_radius)
     stretch = 1.0e-7
@@ -195,7 +203,7 @@ def test_a_gapped_bond_takes_its_radius_from_the_chosen_convention(tmp_path, lig
 
 def lever_arms(bond, option):
     """Where the shear force acts, from each centre: (particle 1, particle 2)."""
-    if option == "proportional":  # ESyS-Particle: the centre distance split by the radii
+    if option in ("esys", "proportional"):  # ESyS-Particle: the centre distance split by the radii
         return tuple(r * bond.L0 / (bond.r1 + bond.r2) for r in (bond.r1, bond.r2))
     if option == "radius":
         return bond.r1, bond.r2
@@ -203,7 +211,7 @@ def lever_arms(bond, option):
 
 
 @pytest.mark.parametrize("gap", [0.0, 0.3e-3])
-@pytest.mark.parametrize("option", ["proportional", "radius", "midpoint"])
+@pytest.mark.parametrize("option", ["esys", "proportional", "radius", "midpoint"])
 def test_shear_stiffness_and_lever_arm_torques(tmp_path, liggghts, gap, option):
     bond = Bond(gap=gap)
     steps, slip = 200, 2.0e-8
@@ -243,11 +251,21 @@ def test_a_given_stiffness_ratio_sets_the_shear_and_twisting_springs(tmp_path, l
     assert frame.loc[2, "tqx"] == pytest.approx(-bond.k_t * angle, rel=1e-3)
 
 
-@pytest.mark.parametrize("option,gap,objective", [
-    ("proportional", 0.0, True), ("proportional", 0.3e-3, True), ("midpoint", 0.3e-3, True),
-    ("radius", 0.0, True), ("radius", 0.3e-3, False)])
-def test_a_rigid_rotation_of_the_pair_makes_no_force_and_no_torque(tmp_path, liggghts, option,
-                                                                   gap, objective):
+@pytest.mark.parametrize(
+    "option,gap,objective",
+    [
+        ("esys", 0.0, True),
+        ("esys", 0.3e-3, True),
+        ("proportional", 0.0, True),
+        ("proportional", 0.3e-3, True),
+        ("midpoint", 0.3e-3, True),
+        ("radius", 0.0, True),
+        ("radius", 0.3e-3, False),
+    ],
+)
+def test_a_rigid_rotation_of_the_pair_makes_no_force_and_no_torque(
+    tmp_path, liggghts, option, gap, objective
+):
     """fix move turns both spheres as one body (positions, velocities and
     spins), half a radian about an axis oblique to the bond."""
     bond = Bond(gap=gap)
@@ -255,19 +273,105 @@ def test_a_rigid_rotation_of_the_pair_makes_no_force_and_no_torque(tmp_path, lig
     steps, angle = 500, 0.5
     period = 2 * math.pi * steps * deck.dt / angle
     axis = [float(c) for c in np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])]
-    deck.loading = [f"fix turn all move rotate {bond.L0 / 2!r} 0 0 {axis[0]!r} {axis[1]!r} "
-                    f"{axis[2]!r} {period!r}", f"run {steps}"]
+    deck.loading = [
+        f"fix turn all move rotate {bond.L0 / 2!r} 0 0 {axis[0]!r} {axis[1]!r} "
+        f"{axis[2]!r} {period!r}",
+        f"run {steps}",
+    ]
     frames, _ = deck.run(tmp_path)
-    largest = max(np.abs(frame[["fx", "fy", "fz", "tqx", "tqy", "tqz"]].to_numpy()).max()
-                  for frame in frames.values())
+    largest = max(
+        np.abs(frame[["fx", "fy", "fz", "tqx", "tqy", "tqz"]].to_numpy()).max()
+        for frame in frames.values()
+    )
     # a gap bridged by the particles' own radii slips by the gap times the
     # rotation across the bond: the shear force the radius arm makes, k_s g theta
-    spurious = bond.k_s * 0.3e-3 * angle * math.sqrt(1 - axis[0]**2)
+    spurious = bond.k_s * 0.3e-3 * angle * math.sqrt(1 - axis[0] ** 2)
     if objective:
         assert largest < 1e-9 * spurious
     else:
         shear = np.linalg.norm(last(frames).loc[2, ["fx", "fy", "fz"]].to_numpy().astype(float))
         assert shear == pytest.approx(spurious, rel=0.02)
+
+
+def rotation_matrix(axis, angle):
+    """Rotation by ``angle`` about the unit vector ``axis`` (Rodrigues)."""
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+@pytest.mark.parametrize("option", ["esys", "proportional"])
+def test_a_loaded_pair_turned_rigidly_carries_its_loads_round_unchanged(tmp_path, liggghts, option):
+    """A gapped pair stretched, sheared along y, twisted about x and bent about
+    z (velocities and spins prescribed without integrating, so the geometry
+    stays put while the springs load), then turned as one body by half a
+    radian about an oblique axis (fix move: positions, velocities and spins).
+    Every force and torque on both particles must be the loaded state's
+    vector turned by the same rotation: the same magnitude, the new direction."""
+    bond = Bond(gap=0.3e-3)
+    deck = PairDeck(bond, style_options=f"lever_arm {option}")
+    load_steps, slip, twist, bend = 200, 2.0e-8, 1.0e-5, 1.0e-5
+    rate = 1.0 / (load_steps * deck.dt)
+    steps, angle = 4000, 0.5
+    period = 2 * math.pi * steps * deck.dt / angle
+    axis = [float(c) for c in np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])]
+    deck.loading = [
+        "displace_atoms two move 1.0e-7 0 0",
+        f"velocity two set 0 {slip * rate!r} 0",
+        f"set atom 1 omegax {-0.5 * twist * rate!r} omegaz {-0.5 * bend * rate!r}",
+        f"set atom 2 omegax {0.5 * twist * rate!r} omegaz {0.5 * bend * rate!r}",
+        f"run {load_steps}",
+        "velocity all set 0 0 0",
+        "set group all omegax 0 omegay 0 omegaz 0",
+        "run 1",
+        f"fix turn all move rotate {bond.L0 / 2!r} 0 0 {axis[0]!r} {axis[1]!r} {axis[2]!r} "
+        f"{period!r}",
+        f"run {steps}",
+    ]
+    frames, _ = deck.run(tmp_path)
+    loaded, turned = frames[load_steps + 1], last(frames)
+    assert last(frames) is frames[load_steps + 1 + steps]
+    rotation = rotation_matrix(axis, angle)
+    for columns in (["fx", "fy", "fz"], ["tqx", "tqy", "tqz"]):
+        for atom in (1, 2):
+            before = loaded.loc[atom, columns].to_numpy(dtype=float)
+            after = turned.loc[atom, columns].to_numpy(dtype=float)
+            size = np.linalg.norm(before)
+            assert size > 0.0
+            assert np.linalg.norm(after) == pytest.approx(size, rel=1e-6)
+            assert np.linalg.norm(after - rotation @ before) < 1e-3 * size
+    # every load was there to turn: shear, twist and bend, not only the stretch
+    assert abs(loaded.loc[2, "fy"]) > 0.1 * bond.k_s * slip
+    assert abs(loaded.loc[2, "tqx"]) > 0.5 * bond.k_t * twist
+
+
+def test_one_particle_of_an_unequal_pair_turned_loads_as_in_esys_and_in_the_symmetric_choice(
+    tmp_path, liggghts
+):
+    """Touching spheres of 1.0 and 0.6 mm on the x axis (L = 1.6 mm); the small
+    one, 2, turned by theta = 1e-5 about z, the positions fixed.  Worked out by
+    hand from the shear spring k_s and the bending spring k_b:
+
+    esys (ESyS-Particle's RotBondedInteraction): both spins make slip with the
+    arm L/2 = 0.8 mm: 2's slip point moves by 0.8 mm x theta along -y, so
+    F_y(2) = +k_s 0.8 mm theta, F_y(1) = -F_y(2); the torques take the arms
+    r_i L/(r_1 + r_2) = 1.0 and 0.6 mm: T_z(1) = 1.0 mm x F_y(1),
+    T_z(2) = 0.6 mm x F_y(1), plus the bending moment +-0.5 k_b theta.
+    proportional (symmetric): the slip arm of 2 is its lever arm, 0.6 mm:
+    F_y(2) = +k_s 0.6 mm theta, T_z(1) = 1.0 mm x F_y(1), T_z(2) = 0.6 mm x F_y(1).
+    So ESyS's convention is 4/3 as stiff for the small particle's rotation."""
+    bond = Bond()
+    theta, steps = 1.0e-5, 200
+    slip_arm = {"esys": 0.8e-3, "proportional": 0.6e-3}
+    for option, arm in slip_arm.items():
+        deck = PairDeck(bond, style_options=f"lever_arm {option}")
+        deck.loading = [f"set atom 2 omegaz {theta / (steps * deck.dt)!r}", f"run {steps}"]
+        frame = last(deck.run(tmp_path / option)[0])
+        shear = bond.k_s * arm * theta
+        bending = 0.5 * bond.k_b * theta
+        assert frame.loc[2, "fy"] == pytest.approx(shear, rel=1e-6)
+        assert frame.loc[1, "fy"] == pytest.approx(-shear, rel=1e-6)
+        assert frame.loc[1, "tqz"] == pytest.approx(-1.0e-3 * shear + bending, rel=1e-6)
+        assert frame.loc[2, "tqz"] == pytest.approx(-0.6e-3 * shear - bending, rel=1e-6)
 
 
 def test_twisting_stiffness(tmp_path, liggghts):
@@ -312,8 +416,11 @@ def test_breaks_in_pure_twisting_at_the_criterion_moment(tmp_path, liggghts):
     frames, thermo = deck.run(tmp_path)
     assert first_broken_step(thermo) == 121
     assert frames[120].loc[2, "tqx"] == pytest.approx(-bond.k_t * 120 * per_step, rel=1e-6)
-    assert all((frames[step][["tqx", "tqy", "tqz"]].to_numpy() == 0.0).all()
-               for step in range(121, 201))
+    # the bond carries its load in the step it breaks (ESyS-Particle's convention)
+    assert frames[121].loc[2, "tqx"] == pytest.approx(-bond.k_t * 121 * per_step, rel=1e-6)
+    assert all(
+        (frames[step][["tqx", "tqy", "tqz"]].to_numpy() == 0.0).all() for step in range(122, 201)
+    )
 
 
 @pytest.mark.parametrize("bending_factor", [0.5, 1.0])
@@ -331,29 +438,49 @@ def test_breaks_in_pure_bending_at_the_criterion_moment(tmp_path, liggghts, bend
     frames, thermo = deck.run(tmp_path)
     assert first_broken_step(thermo) == 121
     assert frames[120].loc[2, "tqz"] == pytest.approx(
-        -bending_factor * bond.k_b * 120 * per_step, rel=1e-6)
-    assert (frames[121][["fx", "fy", "fz", "tqx", "tqy", "tqz"]].to_numpy() == 0.0).all()
+        -bending_factor * bond.k_b * 120 * per_step, rel=1e-6
+    )
+    assert frames[121].loc[2, "tqz"] == pytest.approx(
+        -bending_factor * bond.k_b * 121 * per_step, rel=1e-6
+    )
+    assert (frames[122][["fx", "fy", "fz", "tqx", "tqy", "tqz"]].to_numpy() == 0.0).all()
+
+
+def pull_apart(deck: PairDeck) -> float:
+    """Load ``deck`` to pull particle 2 away at a constant speed that crosses the
+    tensile cut-off inside step 151, for 300 steps; the stretch per step."""
+    bond = deck.bond
+    critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
+    per_step = critical_stretch / 150.5
+    deck.loading = [
+        f"velocity two set {per_step / deck.dt!r} 0 0",
+        "fix pull two nve/sphere",
+        "fix hold two setforce 0 0 0",
+        "run 300",
+    ]
+    return per_step
 
 
 def test_breaks_in_pure_tension_at_the_cutoff(tmp_path, liggghts):
-    bond = Bond(cohesion=2.0e6, tan_phi=1.0)
-    deck = PairDeck(bond)
-    critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
-    per_step = critical_stretch / 150.5  # the criterion is crossed inside step 151
-    deck.loading = [f"velocity two set {per_step / deck.dt!r} 0 0",
-                    "fix pull two nve/sphere", "fix hold two setforce 0 0 0", "run 300"]
+    deck = PairDeck(Bond(cohesion=2.0e6, tan_phi=1.0))
+    bond, per_step = deck.bond, pull_apart(deck)
     frames, thermo = deck.run(tmp_path)
     assert first_broken_step(thermo) == 151
-    # before: the bond carries kn * stretch; after: nothing, the pair is apart
+    # before and in the breaking step: the bond carries kn * stretch; after:
+    # nothing, the pair is apart
     assert frames[150].loc[1, "fx"] == pytest.approx(bond.k_n * 150 * per_step, rel=1e-6)
-    assert frames[151].loc[1, "fx"] == 0.0
-    assert all(frames[s].loc[1, "fx"] == 0.0 for s in range(151, 301))
+    assert frames[151].loc[1, "fx"] == pytest.approx(bond.k_n * 151 * per_step, rel=1e-6)
+    assert all(frames[s].loc[1, "fx"] == 0.0 for s in range(152, 301))
 
 
 @pytest.mark.parametrize("pre_stretch_ratio", [0.0, 0.4, -0.6])
 def test_breaks_in_shear_by_mohr_coulomb(tmp_path, liggghts, pre_stretch_ratio):
     """Pure shear (0), shear under tension (0.4) and under compression (-0.6),
-    the normal stress given as a fraction of the tensile cut-off."""
+    the normal stress given as a fraction of the tensile cut-off.  The bond
+    carries its load in the step it breaks; from the next step the pair meets
+    by contact only: none in tension or when just touching, and when
+    compressed the linear contact's k_n pi E (r_1+r_2)/4 times the overlap
+    (the pair does not move along the axis, so no dashpot acts)."""
     bond = Bond(cohesion=2.0e6, tan_phi=0.7)
     deck = PairDeck(bond)
     sigma = pre_stretch_ratio * bond.cohesion / bond.tan_phi
@@ -361,12 +488,23 @@ def test_breaks_in_shear_by_mohr_coulomb(tmp_path, liggghts, pre_stretch_ratio):
     shear_strength = bond.cohesion - sigma * bond.tan_phi  # tau at failure
     critical_slip = shear_strength * bond.A / bond.k_s
     per_step = critical_slip / 120.5
-    deck.loading = [f"displace_atoms two move {pre_stretch!r} 0 0",
-                    f"velocity two set 0 {per_step / deck.dt!r} 0", "run 200"]
+    deck.loading = [
+        f"displace_atoms two move {pre_stretch!r} 0 0",
+        f"velocity two set 0 {per_step / deck.dt!r} 0",
+        "run 200",
+    ]
     frames, thermo = deck.run(tmp_path)
     assert first_broken_step(thermo) == 121
     assert frames[120].loc[2, "fy"] == pytest.approx(-bond.k_s * 120 * per_step, rel=1e-6)
-    assert frames[121].loc[2, "fy"] == 0.0 or pre_stretch_ratio < 0  # compressed: contact
+    assert frames[121].loc[2, "fy"] == pytest.approx(-bond.k_s * 121 * per_step, rel=1e-6)
+    assert frames[121].loc[2, "fx"] == pytest.approx(-bond.k_n * pre_stretch, rel=1e-6)
+    contact_k_n = math.pi * bond.E * (bond.r1 + bond.r2) / 4
+    for step in range(122, 201):
+        pushed = frames[step].loc[2, "fx"]
+        if pre_stretch_ratio < 0:
+            assert pushed == pytest.approx(contact_k_n * -pre_stretch, rel=1e-6)
+        else:
+            assert (frames[step].loc[2, ["fx", "fy", "fz"]].to_numpy() == 0.0).all()
 
 
 @pytest.mark.parametrize("contact_model", ["hooke/cylinder", "hertz"])
@@ -377,10 +515,13 @@ def test_after_breaking_only_frictional_contact_remains(tmp_path, liggghts, cont
     overlap = 2.0e-6
     slide = 1.0e-5 / (200 * deck.dt)
     deck.loading = [
-        f"displace_atoms two move {2 * critical_stretch!r} 0 0", "run 1",    # break in tension
-        f"displace_atoms two move {3 * critical_stretch!r} 0 0", "run 1",    # pulled apart
+        f"displace_atoms two move {2 * critical_stretch!r} 0 0",
+        "run 1",  # break in tension
+        f"displace_atoms two move {3 * critical_stretch!r} 0 0",
+        "run 1",  # pulled apart
         f"displace_atoms two move {-5 * critical_stretch - overlap!r} 0 0",  # pushed to overlap
-        f"fix slide two move linear 0 {slide!r} 0", "run 400",  # sliding without rolling
+        f"fix slide two move linear 0 {slide!r} 0",
+        "run 400",  # sliding without rolling
     ]
     frames, thermo = deck.run(tmp_path)
     assert thermo["bb[1]"].iloc[-1] == 1
@@ -406,10 +547,14 @@ def test_a_broken_pair_touches_by_esys_particles_linear_contact(tmp_path, ligggh
     critical_stretch = bond.cohesion / bond.tan_phi * bond.A / bond.k_n
     overlap, steps, slide = 2.0e-6, 50, 1.0e-7
     deck.loading = [
-        f"displace_atoms two move {2 * critical_stretch!r} 0 0", "run 1",  # break in tension
-        f"displace_atoms two move {-2 * critical_stretch - overlap!r} 0 0", "run 1",  # overlap, at rest
-        f"velocity two set 0 {slide / (steps * deck.dt)!r} 0", f"run {steps}",  # tangential slip
-        "velocity two set 0 0 0", "run 1",  # at rest: no damping
+        f"displace_atoms two move {2 * critical_stretch!r} 0 0",
+        "run 1",  # break in tension
+        f"displace_atoms two move {-2 * critical_stretch - overlap!r} 0 0",
+        "run 1",  # overlap, at rest
+        f"velocity two set 0 {slide / (steps * deck.dt)!r} 0",
+        f"run {steps}",  # tangential slip
+        "velocity two set 0 0 0",
+        "run 1",  # at rest: no damping
     ]
     frames, thermo = deck.run(tmp_path)
     assert thermo["bb[1]"].iloc[-1] == 1
@@ -438,14 +583,17 @@ def test_a_broken_pair_meets_by_contact_after_the_contact_delay(tmp_path, ligggh
     push_on_two = [frames[step].loc[2, "fx"] for step in range(1, 9)]
     # no interaction until contact_delay steps later, then the contact's
     # repulsion (sphere 2 sits on the +x side)
-    assert push_on_two[:contact_delay - 1] == [0.0] * (contact_delay - 1)
-    assert all(force > 0.0 for force in push_on_two[contact_delay - 1:])
+    assert push_on_two[: contact_delay - 1] == [0.0] * (contact_delay - 1)
+    assert all(force > 0.0 for force in push_on_two[contact_delay - 1 :])
 
 
 def neighbor_builds_of_last_run(log):
     """The "Neighbor list builds" count LIGGGHTS prints after the log's last run."""
-    counts = [int(line.split("=")[1]) for line in log.read_text().splitlines()
-              if line.startswith("Neighbor list builds")]
+    counts = [
+        int(line.split("=")[1])
+        for line in log.read_text().splitlines()
+        if line.startswith("Neighbor list builds")
+    ]
     return counts[-1]
 
 
@@ -490,10 +638,19 @@ def test_time_step_above_the_safe_fraction_stops_with_a_clear_error(tmp_path, li
 def test_compute_reports_the_critical_time_step(tmp_path, liggghts):
     bond = Bond()
     _, thermo = PairDeck(bond).run(tmp_path)
-    # one bond per particle: sqrt(m/k_n) of the lighter particle, unless rotation is tighter
+    # one bond per particle: sqrt(m/k_n) of the lighter particle, unless rotation
+    # is tighter; the shear spring turns a particle with its radius (touching:
+    # r_i L/(r_1+r_2) = r_i) for a slip its spin makes with the arm L/2 (esys)
     masses = [4 / 3 * math.pi * r**3 * bond.density for r in (bond.r1, bond.r2)]
-    rotational = [math.sqrt(0.4 * m * r**2 / (bond.bending_factor * bond.k_b + bond.k_t + bond.k_s * r**2))
-                  for m, r in zip(masses, (bond.r1, bond.r2))]
+    rotational = [
+        math.sqrt(
+            0.4
+            * m
+            * r**2
+            / (bond.bending_factor * bond.k_b + bond.k_t + bond.k_s * r * bond.L0 / 2)
+        )
+        for m, r in zip(masses, (bond.r1, bond.r2))
+    ]
     expected = min(min(math.sqrt(m / bond.k_n) for m in masses), min(rotational))
     assert thermo["bb[4]"].iloc[-1] == pytest.approx(expected, rel=1e-4)
 
@@ -503,8 +660,11 @@ def test_the_pressure_holds_the_shear_forces_virial(tmp_path, liggghts):
     # separation (L0, 0, 0): the virial's xy term is L0 F_y over the box volume
     bond = Bond()
     steps, slip = 200, 2.0e-8
-    deck = PairDeck(bond, computes=["compute p all pressure thermo_temp virial"],
-                    thermo_columns=["c_p[1]", "c_p[4]"])
+    deck = PairDeck(
+        bond,
+        computes=["compute p all pressure thermo_temp virial"],
+        thermo_columns=["c_p[1]", "c_p[4]"],
+    )
     deck.loading = [f"velocity two set 0 {slip / (steps * deck.dt)!r} 0", f"run {steps}"]
     frames, thermo = deck.run(tmp_path)
     volume = 0.02**3
@@ -536,9 +696,12 @@ def test_bond_damping_is_a_fraction_of_critical_for_each_mode(tmp_path, liggghts
     beta = 0.05
     bond = Bond(r1=0.8e-3, r2=0.8e-3)
     m, inertia = bond.masses[0], bond.inertias[0]
-    stiffness_over_inertia = {"normal": bond.k_n / (m / 2), "slip": 7 * bond.k_s / m,
-                              "twisting": bond.k_t / (inertia / 2),
-                              "bending": bond.bending_factor * bond.k_b / (inertia / 2)}[mode]
+    stiffness_over_inertia = {
+        "normal": bond.k_n / (m / 2),
+        "slip": 7 * bond.k_s / m,
+        "twisting": bond.k_t / (inertia / 2),
+        "bending": bond.bending_factor * bond.k_b / (inertia / 2),
+    }[mode]
     natural = math.sqrt(stiffness_over_inertia)
     period = 2 * math.pi / (natural * math.sqrt(1 - beta**2))
     deck = PairDeck(bond, bond_options=f"damping {beta}")
@@ -548,11 +711,17 @@ def test_bond_damping_is_a_fraction_of_critical_for_each_mode(tmp_path, liggghts
     # the slip mode with no net angular momentum: spins that balance the
     # particles' opposite sideways motion, m v L0 + 2 I omega = 0
     balancing_spin = -m * v * bond.L0 / (2 * inertia)
-    start = {"normal": [f"velocity one set {-v} 0 0", f"velocity two set {v} 0 0"],
-             "slip": [f"velocity one set 0 {-v} 0", f"velocity two set 0 {v} 0",
-                      f"set atom 1 omegaz {balancing_spin!r}", f"set atom 2 omegaz {balancing_spin!r}"],
-             "twisting": [f"set atom 1 omegax {-w}", f"set atom 2 omegax {w}"],
-             "bending": [f"set atom 1 omegaz {-w}", f"set atom 2 omegaz {w}"]}[mode]
+    start = {
+        "normal": [f"velocity one set {-v} 0 0", f"velocity two set {v} 0 0"],
+        "slip": [
+            f"velocity one set 0 {-v} 0",
+            f"velocity two set 0 {v} 0",
+            f"set atom 1 omegaz {balancing_spin!r}",
+            f"set atom 2 omegaz {balancing_spin!r}",
+        ],
+        "twisting": [f"set atom 1 omegax {-w}", f"set atom 2 omegax {w}"],
+        "bending": [f"set atom 1 omegaz {-w}", f"set atom 2 omegaz {w}"],
+    }[mode]
     steps = int(cycles * period / deck.dt)
     deck.loading = [*start, "fix integrate all nve/sphere", f"run {steps}"]
     frames, _ = deck.run(tmp_path)

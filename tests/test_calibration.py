@@ -1,10 +1,12 @@
 """Calibration on a cheap rock: reaches E and UCS targets in few runs, names a
-target that its knob cannot reach, and resumes an interrupted calibration."""
+target that its knob cannot reach, resumes an interrupted calibration, and
+runs again on a repacked sample."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
 
 import pytest
 
@@ -15,35 +17,39 @@ from failcast.calibration import (
     calibrate,
     next_micro,
 )
-from failcast.simulation import run_compression
+from failcast.simulation import pack_sample, run_compression
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
-
-pytestmark = pytest.mark.engine
 
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory, liggghts):
-    return run_compression(tmp_path_factory.mktemp("reference"), SMALL_CYLINDER, SMALL_ROCK,
-                           SMALL_LOADING).summary
+    return run_compression(
+        tmp_path_factory.mktemp("reference"), SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING
+    ).summary
 
 
 def stiffer_and_weaker(reference: dict) -> Targets:
-    return Targets(youngs_modulus=1.4 * reference["youngs_modulus"], ucs=0.75 * reference["ucs"],
-                   poisson_ratio=reference["poisson_ratio"], poisson_tolerance=0.05)
+    return Targets(
+        youngs_modulus=1.4 * reference["youngs_modulus"],
+        ucs=0.75 * reference["ucs"],
+        poisson_ratio=reference["poisson_ratio"],
+        poisson_tolerance=0.05,
+    )
 
 
 @pytest.fixture(scope="module")
 def calibrated(reference, tmp_path_factory):
     """An uninterrupted calibration: its folder and report."""
     folder = tmp_path_factory.mktemp("calibrated")
-    return folder, calibrate(folder, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING,
-                             stiffer_and_weaker(reference), max_runs=6)
+    return folder, calibrate(
+        folder, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, stiffer_and_weaker(reference), max_runs=6
+    )
 
 
-def test_reaches_e_and_ucs_targets_within_few_runs(reference, calibrated):
+def test_reaches_e_and_ucs_targets_within_three_runs(reference, calibrated):
     tmp_path, report = calibrated
     targets = stiffer_and_weaker(reference)
-    assert report["runs"] <= 6
+    assert report["runs"] <= 3
     final = report["iterations"][-1]
     assert final["youngs_modulus"] == pytest.approx(targets.youngs_modulus, rel=0.02)
     assert final["ucs"] == pytest.approx(targets.ucs, rel=0.02)
@@ -53,12 +59,16 @@ def test_reaches_e_and_ucs_targets_within_few_runs(reference, calibrated):
 
 
 def without_wall_times(report: dict) -> dict:
-    return {**report, "wall_time": None,
-            "iterations": [{**i, "wall_time": None} for i in report["iterations"]]}
+    return {
+        **report,
+        "wall_time": None,
+        "iterations": [{**i, "wall_time": None} for i in report["iterations"]],
+    }
 
 
 def test_an_interrupted_calibration_resumes_from_its_last_finished_iteration(
-        reference, calibrated, tmp_path):
+    reference, calibrated, tmp_path
+):
     _, uninterrupted = calibrated
     assert uninterrupted["runs"] >= 2  # else nothing is left to resume
     targets = stiffer_and_weaker(reference)
@@ -71,29 +81,87 @@ def test_an_interrupted_calibration_resumes_from_its_last_finished_iteration(
     assert without_wall_times(resumed) == without_wall_times(uninterrupted)
 
 
+def test_a_repacked_sample_runs_the_calibration_again(reference, tmp_path):
+    # the probe of issue 32: the sample file changed under the same sample
+    # settings, and the calibration read back the iterations made on the old one
+    targets = stiffer_and_weaker(reference)
+    sample_file, folder = tmp_path / "sample.data", tmp_path / "calibration"
+    pack_sample(SMALL_CYLINDER, sample_file)
+
+    def first_iteration() -> dict:
+        with pytest.raises(CalibrationError):  # one run allowed: stops after it
+            calibrate(
+                folder,
+                SMALL_CYLINDER,
+                SMALL_ROCK,
+                SMALL_LOADING,
+                targets,
+                max_runs=1,
+                sample_file=sample_file,
+            )
+        summary = folder / "iteration_01" / "macro.json"
+        return {"made": summary.stat().st_mtime_ns, **json.loads(summary.read_text())}
+
+    before = first_iteration()
+    assert first_iteration()["made"] == before["made"]  # the same file: read back
+    pack_sample(dataclasses.replace(SMALL_CYLINDER, seed=SMALL_CYLINDER.seed + 1), sample_file)
+    after = first_iteration()
+    assert after["made"] != before["made"]  # run again on the new packing
+    assert (after["bonds"], after["ucs"]) != (before["bonds"], before["ucs"])
+
+
 def test_unreachable_poisson_ratio_is_reported(reference, tmp_path):
-    targets = Targets(youngs_modulus=reference["youngs_modulus"], ucs=reference["ucs"],
-                      poisson_ratio=0.49, relative_tolerance=0.5)
+    targets = Targets(
+        youngs_modulus=reference["youngs_modulus"],
+        ucs=reference["ucs"],
+        poisson_ratio=0.49,
+        relative_tolerance=0.5,
+    )
     with pytest.raises(CalibrationError, match="poisson_ratio"):
         calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=8)
 
 
-def test_first_steps_are_proportional_and_nudge_the_poisson_knob():
+def synthetic_rock(micro) -> dict:
+    """A rock whose E, UCS and Poisson's ratio follow power laws in the knobs unlike
+    the calibration's prior ones (E softer, UCS weaker, nu steeper in the ratio)."""
+    ratio = micro.stiffness_ratio
+    return {
+        "youngs_modulus": 1.7 * micro.E_b * ratio**-0.45,
+        "ucs": 3.1 * micro.c_b * ratio**-0.1,
+        "poisson_ratio": 0.08 + 0.15 * math.log(ratio),
+    }
+
+
+def test_the_scaling_laws_reach_targets_on_a_rock_unlike_their_prior_in_three_runs():
+    targets = Targets(youngs_modulus=25e9, ucs=120e6, poisson_ratio=0.26)
+    runs, micro = [], SMALL_ROCK
+    while len(runs) < 6:
+        summary = synthetic_rock(micro)
+        runs.append((micro, summary))
+        if not targets.misses(summary):
+            break
+        micro = next_micro(runs, targets)
+    assert not targets.misses(runs[-1][1]) and len(runs) <= 3
+
+
+def test_a_met_poisson_ratio_holds_the_stiffness_ratio_and_e_b_and_c_b_scale():
     targets = Targets(youngs_modulus=20e9, ucs=100e6, poisson_ratio=0.25)
-    history = {"youngs_modulus": [(SMALL_ROCK.E_b, 10e9)], "ucs": [(SMALL_ROCK.c_b, 50e6)],
-               "poisson_ratio": [(SMALL_ROCK.stiffness_ratio, 0.2)]}
-    following = next_micro(SMALL_ROCK, history, targets)
-    assert following.E_b == pytest.approx(2 * SMALL_ROCK.E_b)
-    assert following.c_b == pytest.approx(2 * SMALL_ROCK.c_b)
-    assert following.stiffness_ratio == pytest.approx(1.5 * SMALL_ROCK.stiffness_ratio)
+    met = {"youngs_modulus": 10e9, "ucs": 50e6, "poisson_ratio": 0.255}
+    following = next_micro([(SMALL_ROCK, met)], targets)
+    assert following.stiffness_ratio == pytest.approx(SMALL_ROCK.stiffness_ratio, rel=1e-12)
+    assert following.E_b == pytest.approx(2 * SMALL_ROCK.E_b)  # E is proportional to E_b
+    assert following.c_b == pytest.approx(2 * SMALL_ROCK.c_b)  # UCS to c_b
     assert following.nu_b == SMALL_ROCK.nu_b  # only the contact model's now
-    met = {**history, "poisson_ratio": [(SMALL_ROCK.stiffness_ratio, 0.255)]}
-    assert next_micro(SMALL_ROCK, met, targets).stiffness_ratio == SMALL_ROCK.stiffness_ratio
 
 
 def test_closest_mode_settles_at_the_bound_and_records_the_miss(reference, tmp_path):
-    targets = Targets(youngs_modulus=reference["youngs_modulus"], ucs=reference["ucs"],
-                      poisson_ratio=0.49, relative_tolerance=0.5, poisson="closest")
+    targets = Targets(
+        youngs_modulus=reference["youngs_modulus"],
+        ucs=reference["ucs"],
+        poisson_ratio=0.49,
+        relative_tolerance=0.5,
+        poisson="closest",
+    )
     report = calibrate(tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, targets, max_runs=8)
     assert report["micro"]["stiffness_ratio"] == pytest.approx(STIFFNESS_RATIO_BOUNDS[1])
     assert report["unreachable"]["poisson_ratio"] < 0.49
@@ -103,7 +171,12 @@ def test_poissons_ratio_grows_with_the_stiffness_ratio(reference, tmp_path):
     # softer shear springs (k_n/k_s up) let the sample bulge more
     ratios = [SMALL_ROCK.stiffness_ratio, 4.0, 7.0]
     poisson = [reference["poisson_ratio"]] + [
-        run_compression(tmp_path / f"ratio_{ratio}", SMALL_CYLINDER,
-                        dataclasses.replace(SMALL_ROCK, stiffness_ratio=ratio),
-                        SMALL_LOADING).summary["poisson_ratio"] for ratio in ratios[1:]]
+        run_compression(
+            tmp_path / f"ratio_{ratio}",
+            SMALL_CYLINDER,
+            dataclasses.replace(SMALL_ROCK, stiffness_ratio=ratio),
+            SMALL_LOADING,
+        ).summary["poisson_ratio"]
+        for ratio in ratios[1:]
+    ]
     assert poisson[0] < poisson[1] < poisson[2], dict(zip(ratios, poisson))

@@ -10,22 +10,23 @@ import dataclasses
 import numpy as np
 import pytest
 
-from failcast.esys_validation import (
-    AS_ESYS,
+from failcast.schema import default
+from failcast.validation.esys_runs import (
     EsysError,
     EsysSettings,
     esys_installed,
     run_esys,
     validate,
 )
-from failcast.schema import default
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
 pytestmark = [
-    pytest.mark.engine, pytest.mark.esys,
-    pytest.mark.skipif(not esys_installed(),
-                       reason="ESyS-Particle is not installed (Debian's esys-particle: no "
-                              "esysparticle or mpirun on the PATH)"),
+    pytest.mark.esys,
+    pytest.mark.skipif(
+        not esys_installed(),
+        reason="ESyS-Particle is not installed (Debian's esys-particle: no "
+        "esysparticle or mpirun on the PATH)",
+    ),
 ]
 
 # touching pairs only, as the validation bonds them: ESyS's bond rest length
@@ -35,9 +36,14 @@ TOUCHING = dataclasses.replace(SMALL_CYLINDER, gap_tolerance=default("validation
 
 @pytest.fixture(scope="module")
 def engines(tmp_path_factory, liggghts):
-    liggghts_run, esys_run = validate(tmp_path_factory.mktemp("esys"), TOUCHING, SMALL_ROCK,
-                                      SMALL_LOADING, bond_damping=0.0,
-                                      esys=EsysSettings(timeout=1800), binary=liggghts)
+    liggghts_run, esys_run = validate(
+        tmp_path_factory.mktemp("esys"),
+        TOUCHING,
+        SMALL_ROCK,
+        SMALL_LOADING,
+        esys=EsysSettings(timeout=1800),
+        binary=liggghts,
+    )
     return liggghts_run, esys_run
 
 
@@ -62,14 +68,18 @@ def test_every_listed_bond_starts_intact_in_esys(engines):
     assert esys_run.checkpoints.broken_bonds.iloc[0] == 0
 
 
-def test_elastic_slopes_agree(engines):
-    """Same bond normal and shear springs (pi E_b R^2 / L0 and its shear
-    analogue, R the mean radius of touching particles) in both engines: the
-    linear part of the stress-strain curve differs only through bending,
-    contacts and platens, which a bonded rock's stiffness barely feels."""
+def test_the_studys_settings_give_esys_particles_stiffness_and_strength(engines):
+    """The study's defaults are ESyS-Particle's conventions (bond, slip and
+    lever arms, breaking step, platen springs pi r K, frictionless platens,
+    no dashpots): E from the platens and from the middle half, and UCS, agree
+    within 3 %, Poisson's ratio within 0.02 (what docs/esys-validation.md
+    measures on rock 1's packing)."""
     liggghts_run, esys_run = engines
-    ratio = esys_run.macro.youngs_modulus / liggghts_run.macro.youngs_modulus
-    assert 0.8 < ratio < 1.25
+    ours, theirs = liggghts_run.macro, esys_run.macro
+    assert ours.youngs_modulus == pytest.approx(theirs.youngs_modulus, rel=0.03)
+    assert liggghts_run.youngs_modulus_mid == pytest.approx(esys_run.youngs_modulus_mid, rel=0.03)
+    assert ours.ucs == pytest.approx(theirs.ucs, rel=0.03)
+    assert ours.poisson_ratio == pytest.approx(theirs.poisson_ratio, abs=0.02)
 
 
 def test_esys_sample_fails_by_breaking_bonds(engines):
@@ -85,5 +95,12 @@ def test_a_failing_driver_stops_with_its_error_and_log(tmp_path):
     broken = tmp_path / "broken.data"
     broken.write_text("LIGGGHTS data file\n\n1 atoms\n0 bonds\n")  # no box, no atoms
     with pytest.raises(EsysError, match=r"DriverError: .*broken.data.*log: .*esys.log"):
-        run_esys(tmp_path / "run", broken, TOUCHING, SMALL_ROCK,
-                 dataclasses.replace(SMALL_LOADING, **AS_ESYS), 1e-8, EsysSettings(timeout=300))
+        run_esys(
+            tmp_path / "run",
+            broken,
+            TOUCHING,
+            SMALL_ROCK,
+            SMALL_LOADING,
+            1e-8,
+            EsysSettings(timeout=300),
+        )

@@ -30,8 +30,14 @@ def broken_history(t):
 def sampled(offset: float, until: float = 4e-4) -> pd.DataFrame:
     """Checkpoints every INTERVAL from ``offset`` (a fraction of the interval)."""
     time = (np.arange(1, int(until / INTERVAL)) + offset) * INTERVAL
-    return pd.DataFrame({"step": np.arange(1, len(time) + 1) * 1000, "time": time,
-                         "stress": stress_history(time), "broken_bonds": broken_history(time)})
+    return pd.DataFrame(
+        {
+            "step": np.arange(1, len(time) + 1) * 1000,
+            "time": time,
+            "stress": stress_history(time),
+            "broken_bonds": broken_history(time),
+        }
+    )
 
 
 def test_a_burst_split_across_two_checkpoints_moves_the_robust_time_by_far_less_than_an_interval():
@@ -57,7 +63,7 @@ def test_the_robust_time_does_not_depend_on_where_the_run_stopped():
     # stopped at the first checkpoint after the peak below 60 % or 70 % of it
     for stop in (0.6, 0.7):
         below = peak + np.flatnonzero(stress[peak:] < stop * stress[peak])[0]
-        stopped = whole.iloc[:below + 1]
+        stopped = whole.iloc[: below + 1]
         assert len(stopped) < len(whole)
         assert failure_time(stopped, "stress_below_80") == failure_time(whole, "stress_below_80")
         assert failure_time(stopped, "peak") == failure_time(whole, "peak")

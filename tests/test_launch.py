@@ -14,13 +14,22 @@ ENGINE = ["stdbuf", "-o0", "/opt/liggghts", "-in", "deck.in"]
 
 # what a task of `srun -n1` sees with MpiDefault=pmix (abridged from a real step)
 STEP_ENVIRONMENT = {
-    "PATH": "/usr/bin", "OMPI_MCA_btl": "self,vader",
-    "SLURM_JOB_ID": "41", "SLURM_NODELIST": "vm", "SLURM_NTASKS": "1",
-    "SLURM_STEP_ID": "0", "SLURM_STEPID": "0", "SLURM_STEP_NODELIST": "vm",
-    "SLURM_STEP_NUM_TASKS": "1", "SLURM_MPI_TYPE": "pmix",
-    "PMIX_NAMESPACE": "slurm.pmix.41.0", "PMIX_RANK": "0",
+    "PATH": "/usr/bin",
+    "OMPI_MCA_btl": "self,vader",
+    "SLURM_JOB_ID": "41",
+    "SLURM_NODELIST": "vm",
+    "SLURM_NTASKS": "1",
+    "SLURM_STEP_ID": "0",
+    "SLURM_STEPID": "0",
+    "SLURM_STEP_NODELIST": "vm",
+    "SLURM_STEP_NUM_TASKS": "1",
+    "SLURM_MPI_TYPE": "pmix",
+    "PMIX_NAMESPACE": "slurm.pmix.41.0",
+    "PMIX_RANK": "0",
     "PMIX_SERVER_URI4": "pmix-server.2206;tcp4://127.0.0.1:42935",
-    "PMI_FD": "5", "PMI_RANK": "0", "PMI_SIZE": "1",
+    "PMI_FD": "5",
+    "PMI_RANK": "0",
+    "PMI_SIZE": "1",
 }
 
 

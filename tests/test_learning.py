@@ -12,15 +12,26 @@ from failcast import learning
 from failcast.learning import LearningSettings
 from failcast.quantities import FEATURES
 
-TINY = LearningSettings(folds=3, grid={"n_estimators": [20], "max_depth": [None, 5],
-                                       "min_samples_leaf": [1]}, seed=0, shap_samples=300, n_jobs=1,
-                        repeats=3, rows="all")
+TINY = LearningSettings(
+    folds=3,
+    grid={"n_estimators": [20], "max_depth": [None, 5], "min_samples_leaf": [1]},
+    seed=0,
+    shap_samples=300,
+    n_jobs=1,
+    repeats=3,
+    rows="all",
+)
 STEP_TIME = 1e-8  # s per time step
 RUN_NAMES = {"training": "train", "verification": "test"}
 
 
-def synthetic_runs(n_runs: int = 12, n_checkpoints: int = 60, seed: int = 0,
-                   split: str = "training", kind: str = "feature") -> pd.DataFrame:
+def synthetic_runs(
+    n_runs: int = 12,
+    n_checkpoints: int = 60,
+    seed: int = 0,
+    split: str = "training",
+    kind: str = "feature",
+) -> pd.DataFrame:
     """Checkpoint tables of ``n_runs`` runs spread over four rocks.
 
     ``kind="feature"``: ``vx_std`` follows a stress-strain-like hump and the
@@ -50,10 +61,23 @@ def synthetic_runs(n_runs: int = 12, n_checkpoints: int = 60, seed: int = 0,
         else:
             raise ValueError(kind)
         failure_time = time[int(np.argmax(hump))] + STEP_TIME * 1000
-        frames.append(pd.DataFrame({
-            "run": f"{rock}_{RUN_NAMES[split]}{r:02d}", "rock": rock, "split": split,
-            "step": step, "time": time, "strain": strain, "stress": stress, **columns,
-            "time_to_failure": failure_time - time}))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "run": f"{rock}_{RUN_NAMES[split]}{r:02d}",
+                    "rock": rock,
+                    "split": split,
+                    "step": step,
+                    "time": time,
+                    "strain": strain,
+                    "stress": stress,
+                    **columns,
+                    "failure_time": failure_time,
+                    "time_to_failure": failure_time - time,
+                    "rock_ucs": 100e6 * (r % 4 + 1),  # known before the test
+                }
+            )
+        )
     return learning.add_targets(pd.concat(frames, ignore_index=True), learning.TARGETS)
 
 
@@ -68,12 +92,17 @@ def data():
 
 @pytest.fixture(scope="module")
 def models(data):
-    return {target: {protocol: learning.train_and_score(data, target, protocol, TINY)
-                     for protocol in learning.PROTOCOLS}
-            for target in learning.TARGETS}
+    return {
+        target: {
+            protocol: learning.train_and_score(data, target, protocol, TINY)
+            for protocol in learning.PROTOCOLS
+        }
+        for target in learning.TARGETS
+    }
 
 
 # ---------------------------------------------------------------- targets and schema
+
 
 def test_the_deck_prints_the_checkpoint_columns_the_features_come_from():
     from failcast.deck import TEMPLATE_DIR
@@ -94,6 +123,7 @@ def test_targets_are_in_the_papers_units(data):
 
 
 # ---------------------------------------------------------------- the known answer
+
 
 @pytest.mark.parametrize("protocol", learning.PROTOCOLS)
 def test_a_feature_that_sets_the_target_is_learnt(models, protocol):
@@ -130,6 +160,7 @@ def test_shap_values_shared_out_over_processes_are_those_of_one(models, data):
 
 # ---------------------------------------------------------------- scores
 
+
 def test_repeated_split_scores_match_a_hand_computation(data, models):
     from sklearn.ensemble import RandomForestRegressor
     from sklearn.model_selection import train_test_split
@@ -137,19 +168,21 @@ def test_repeated_split_scores_match_a_hand_computation(data, models):
     model = models["axial_stress"]["random"]
     by_hand = []
     for repeat in range(TINY.repeats):
-        train, test = train_test_split(np.arange(len(data)), test_size=0.2, random_state=repeat,
-                                       shuffle=True)
+        train, test = train_test_split(
+            np.arange(len(data)), test_size=0.2, random_state=repeat, shuffle=True
+        )
         train = np.sort(train)  # the split keeps rows in their order
         forest = RandomForestRegressor(**model.best_params, random_state=TINY.seed, n_jobs=1)
         forest.fit(data.iloc[train][FEATURES], data.iloc[train]["axial_stress"])
         actual = data.iloc[test]["axial_stress"].to_numpy()
         residual = actual - forest.predict(data.iloc[test][FEATURES])
-        by_hand.append(1 - np.sum(residual ** 2) / np.sum((actual - actual.mean()) ** 2))
+        by_hand.append(1 - np.sum(residual**2) / np.sum((actual - actual.mean()) ** 2))
     row = learning.metrics_table(model).iloc[0]
     assert row.test_r2_mean == pytest.approx(sum(by_hand) / len(by_hand))
     mean = sum(by_hand) / len(by_hand)
-    assert row.test_r2_std == pytest.approx((sum((r - mean) ** 2 for r in by_hand)
-                                             / (len(by_hand) - 1)) ** 0.5)
+    assert row.test_r2_std == pytest.approx(
+        (sum((r - mean) ** 2 for r in by_hand) / (len(by_hand) - 1)) ** 0.5
+    )
     assert row.repeats == TINY.repeats
 
 
@@ -163,7 +196,10 @@ def test_cross_validation_is_reported_apart_shuffled_unshuffled_and_grouped(data
     shuffled = learning.cv_folds(data, "kfold_shuffled", TINY)
     assert not (np.diff(shuffled[0][1]) == 1).all()
     assert not set(learning.metrics_table(models).columns) & set(table.columns) - {
-        "features", "target", "protocol"}
+        "features",
+        "target",
+        "protocol",
+    }
 
 
 def test_grouped_split_keeps_runs_whole(data, models):
@@ -211,12 +247,14 @@ def test_only_rows_until_failure_are_learnt_unless_asked(data):
 
 # ---------------------------------------------------------------- determinism and the refit
 
+
 def test_training_twice_gives_identical_models(data, models):
     again = learning.train_and_score(data, "time_to_failure_ms", "grouped", TINY)
     first = models["time_to_failure_ms"]["grouped"]
     pd.testing.assert_frame_equal(again.test_scores, first.test_scores)
-    np.testing.assert_array_equal(again.estimator.predict(data[FEATURES]),
-                                  first.estimator.predict(data[FEATURES]))
+    np.testing.assert_array_equal(
+        again.estimator.predict(data[FEATURES]), first.estimator.predict(data[FEATURES])
+    )
     assert again.best_params == first.best_params
     assert again.interval_halfwidth == first.interval_halfwidth
 
@@ -227,13 +265,22 @@ def test_the_grid_search_selects_and_scores_as_scikit_learns_to_the_bit(data):
     from sklearn.model_selection import GridSearchCV
 
     rows = learning.add_targets(data, ["axial_stress"])
-    settings = LearningSettings(folds=3, seed=4, n_jobs=2, grid={
-        "n_estimators": [30, 10], "max_depth": [None, 3], "min_samples_leaf": [1, 4]})
+    settings = LearningSettings(
+        folds=3,
+        seed=4,
+        n_jobs=2,
+        grid={"n_estimators": [30, 10], "max_depth": [None, 3], "min_samples_leaf": [1, 4]},
+    )
     for kind in ("kfold_shuffled", "group_kfold"):
         folds = learning.cv_folds(rows, kind, settings)
         ours = learning.grid_search(rows, "axial_stress", FEATURES, folds, settings)
-        theirs = GridSearchCV(learning.forest({}, settings.seed), settings.grid, cv=folds,
-                              scoring={"r2": "r2", "mae": "neg_mean_absolute_error"}, refit="r2")
+        theirs = GridSearchCV(
+            learning.forest({}, settings.seed),
+            settings.grid,
+            cv=folds,
+            scoring={"r2": "r2", "mae": "neg_mean_absolute_error"},
+            refit="r2",
+        )
         theirs.fit(rows[FEATURES], rows["axial_stress"].to_numpy())
         assert ours.candidates == theirs.cv_results_["params"]
         np.testing.assert_array_equal(ours.mean_r2, theirs.cv_results_["mean_test_r2"])
@@ -251,8 +298,9 @@ def test_a_forest_fitted_on_two_threads_predicts_bitwise_as_one_fitted_on_one(da
     alone = learning.fitted(params, rows, FEATURES, "axial_stress", seed=0, n_jobs=1)
     threaded = learning.fitted(params, rows, FEATURES, "axial_stress", seed=0, n_jobs=2)
     for _ in range(3):  # threads finishing in another order would show in the last bits
-        np.testing.assert_array_equal(threaded.predict(rows[FEATURES]),
-                                      alone.predict(rows[FEATURES]))
+        np.testing.assert_array_equal(
+            threaded.predict(rows[FEATURES]), alone.predict(rows[FEATURES])
+        )
 
 
 def test_the_verification_model_is_refitted_on_every_training_row(data, models):
@@ -268,12 +316,18 @@ def test_the_verification_model_is_refitted_on_every_training_row(data, models):
 
 # ---------------------------------------------------------------- verification and intervals
 
+
 def test_verification_is_per_run_over_both_spans(models):
     verification = synthetic_runs(n_runs=8, seed=11, split="verification")
     predicted = learning.predictions(models, verification)
     table = learning.verify(predicted)
-    expected = {(run, t, p, s) for run in verification["run"].unique()
-                for t in learning.TARGETS for p in learning.PROTOCOLS for s in learning.SPANS}
+    expected = {
+        (run, t, p, s)
+        for run in verification["run"].unique()
+        for t in learning.TARGETS
+        for p in learning.PROTOCOLS
+        for s in learning.SPANS
+    }
     assert set(zip(table.run, table.target, table.protocol, table.span)) == expected
     whole = table[table.span == "whole curve"]
     assert (whole.checkpoints == 60).all()
@@ -282,8 +336,11 @@ def test_verification_is_per_run_over_both_spans(models):
     assert (until.set_index("run").checkpoints.groupby(level=0).first() == per_run).all()
     assert (table[table.target == "axial_stress"].r2 > 0.8).all()
     summary = learning.verification_summary(table)
-    row = summary[(summary.target == "axial_stress") & (summary.protocol == "random")
-                  & (summary.span == "whole curve")].iloc[0]
+    row = summary[
+        (summary.target == "axial_stress")
+        & (summary.protocol == "random")
+        & (summary.span == "whole curve")
+    ].iloc[0]
     runs = whole[(whole.target == "axial_stress") & (whole.protocol == "random")]
     assert row.median_r2 == pytest.approx(runs.r2.median()) and row.runs == 8
     assert row.min_r2 == pytest.approx(runs.r2.min())
@@ -301,10 +358,16 @@ def test_conformal_intervals_reach_their_coverage_on_exchangeable_groups():
         frames = []
         for g in range(count):
             x = rng.uniform(0, 10, 30)
-            frames.append(pd.DataFrame({"run": f"g{start + g}", "x": x,
-                                        "fingerprint": rng.uniform(0, 1) + rng.normal(0, 1e-3, 30),
-                                        "y": np.sin(x) * 5 + rng.normal(0, 3.0)
-                                        + rng.normal(0, 0.3, 30)}))
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "run": f"g{start + g}",
+                        "x": x,
+                        "fingerprint": rng.uniform(0, 1) + rng.normal(0, 1e-3, 30),
+                        "y": np.sin(x) * 5 + rng.normal(0, 3.0) + rng.normal(0, 0.3, 30),
+                    }
+                )
+            )
         return pd.concat(frames, ignore_index=True)
 
     features = ["x", "fingerprint"]
@@ -312,15 +375,27 @@ def test_conformal_intervals_reach_their_coverage_on_exchangeable_groups():
     settings = LearningSettings(folds=5, seed=0, coverage=0.9)
     params = {"n_estimators": 50, "min_samples_leaf": 5}
     width = learning.conformal_halfwidth(
-        train.y, learning.out_of_fold(train, "y", params, features,
-                                      learning.cv_folds(train, "group_kfold", settings), settings),
-        settings.coverage)
+        train.y,
+        learning.out_of_fold(
+            train,
+            "y",
+            params,
+            features,
+            learning.cv_folds(train, "group_kfold", settings),
+            settings,
+        ),
+        settings.coverage,
+    )
     model = learning.fitted(params, train, features, "y", 0)
     error = np.abs(new.y - model.predict(new[features]))
     assert 0.86 <= (error <= width).mean() <= 0.95
     # the same recipe on row-wise folds covers far less of a new run
-    out_of_fold = cross_val_predict(learning.forest(params, 0), train[features], train.y,
-                                    cv=KFold(5, shuffle=True, random_state=0))
+    out_of_fold = cross_val_predict(
+        learning.forest(params, 0),
+        train[features],
+        train.y,
+        cv=KFold(5, shuffle=True, random_state=0),
+    )
     rowwise = np.quantile(np.abs(train.y - out_of_fold), 0.9)
     assert (error <= rowwise).mean() < 0.8
 
@@ -338,6 +413,7 @@ def test_coverage_table_weighs_runs_by_their_rows(models):
 
 # ---------------------------------------------------------------- persistence
 
+
 def test_saved_model_loads_and_predicts_the_same(tmp_path, models, data):
     model = models["axial_stress"]["grouped"]
     path = learning.save_model(model, tmp_path / "models" / "axial_stress.joblib")
@@ -353,6 +429,7 @@ def test_saved_model_loads_and_predicts_the_same(tmp_path, models, data):
 
 # ---------------------------------------------------------------- errors
 
+
 def test_missing_feature_column_is_named(data):
     with pytest.raises(ValueError, match="vz_std"):
         learning.train_and_score(data.drop(columns=["vz_std"]), "axial_stress", "random", TINY)
@@ -360,8 +437,12 @@ def test_missing_feature_column_is_named(data):
 
 def test_missing_target_column_is_named(data):
     with pytest.raises(ValueError, match="time_to_failure"):
-        learning.train_and_score(data.drop(columns=["time_to_failure_ms", "time_to_failure"]),
-                                 "time_to_failure_ms", "grouped", TINY)
+        learning.train_and_score(
+            data.drop(columns=["time_to_failure_ms", "time_to_failure"]),
+            "time_to_failure_ms",
+            "grouped",
+            TINY,
+        )
     with pytest.raises(ValueError, match="stress"):
         learning.add_targets(data.drop(columns=["stress"]))
 

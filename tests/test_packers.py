@@ -10,20 +10,21 @@ import pytest
 
 from failcast import config as configuration
 from failcast import packers
-from failcast.datafile import read_data_file
-from failcast.packing import max_overlap
-from failcast.packing_bench import (
+from failcast.bench.packing import (
     Cylinder,
     compare_packers,
     packing_benchmark,
     radii_figure,
     radius_histogram,
 )
+from failcast.bonding import max_overlap
+from failcast.datafile import read_data_file
 from failcast.parameters import PACKERS, GenGeoSettings, Sample, sample_of
 from failcast.simulation import pack_sample, sample_statistics
 
-needs_gengeo = pytest.mark.skipif(not packers.gengeo_importable(),
-                                  reason="/usr/bin/python3 cannot import gengeo")
+needs_gengeo = pytest.mark.skipif(
+    not packers.gengeo_importable(), reason="/usr/bin/python3 cannot import gengeo"
+)
 
 # a small cylinder, and a GenGeo budget that packs it in seconds
 SMALL = Cylinder("small", radius=2.5e-3, height=10e-3, r_min=0.3e-3, r_max=0.6e-3)
@@ -39,8 +40,15 @@ def test_unknown_packer_is_refused_by_name():
     with pytest.raises(packers.PackerError, match="unknown packer 'gengo'"):
         packers.pack("gengo", 1e-3, 4e-3, 0.2e-3, 0.4e-3, seed=1)
     with pytest.raises(ValueError, match="unknown packer 'gengo'"):
-        Sample(radius=1e-3, height=4e-3, r_min=0.2e-3, r_max=0.4e-3, density=2500.0, seed=1,
-               packer="gengo")
+        Sample(
+            radius=1e-3,
+            height=4e-3,
+            r_min=0.2e-3,
+            r_max=0.4e-3,
+            density=2500.0,
+            seed=1,
+            packer="gengo",
+        )
 
 
 def test_config_names_the_packer_and_rejects_others():
@@ -69,12 +77,15 @@ def test_radius_histogram_counts_every_radius_in_equal_bins():
 
 @needs_gengeo
 def test_gengeo_gives_one_packing_per_seed():
-    first, again, other = (packers.pack_with_gengeo(1.5e-3, 6e-3, 0.3e-3, 0.6e-3, seed, QUICK_GENGEO)
-                           for seed in (5, 5, 6))
+    first, again, other = (
+        packers.pack_with_gengeo(1.5e-3, 6e-3, 0.3e-3, 0.6e-3, seed, QUICK_GENGEO)
+        for seed in (5, 5, 6)
+    )
     np.testing.assert_array_equal(first.positions, again.positions)
     np.testing.assert_array_equal(first.radii, again.radii)
-    assert not (len(first.radii) == len(other.radii)
-                and np.array_equal(first.positions, other.positions))
+    assert not (
+        len(first.radii) == len(other.radii) and np.array_equal(first.positions, other.positions)
+    )
 
 
 @needs_gengeo
@@ -106,8 +117,12 @@ def test_packers_agree_within_a_stated_factor(comparison):
         assert SMALL.r_min * 1e3 <= mean <= SMALL.r_max * 1e3
         quantiles = rows.loc[packer, [c for c in table.columns if c.startswith("r q")]]
         assert np.all(np.diff(quantiles.to_numpy(dtype=float)) >= 0)
-        histogram = [int(n) for n in rows.loc[packer, table.columns[table.columns.str.startswith(
-            "particles per radius bin")][0]].split()]
+        histogram = [
+            int(n)
+            for n in rows.loc[
+                packer, table.columns[table.columns.str.startswith("particles per radius bin")][0]
+            ].split()
+        ]
         assert sum(histogram) == counts[packer]
 
 
@@ -120,8 +135,16 @@ def test_comparison_writes_its_figure(comparison, tmp_path):
 
 @needs_gengeo
 def test_gengeo_sample_is_bonded_and_written(tmp_path):
-    sample = Sample(radius=1.5e-3, height=6e-3, r_min=0.3e-3, r_max=0.6e-3, density=2500.0,
-                    seed=2, packer="gengeo", gengeo=QUICK_GENGEO)
+    sample = Sample(
+        radius=1.5e-3,
+        height=6e-3,
+        r_min=0.3e-3,
+        r_max=0.6e-3,
+        density=2500.0,
+        seed=2,
+        packer="gengeo",
+        gengeo=QUICK_GENGEO,
+    )
     pack_sample(sample, tmp_path / "sample.data")
     stats = sample_statistics(tmp_path / "sample.data", sample)
     written = read_data_file(tmp_path / "sample.data")
@@ -135,8 +158,11 @@ def test_benchmark_table_is_written_for_the_configs_rocks(tmp_path):
     # the table machinery alone, on the project's packer (GenGeo may be absent)
     config = configuration.load()
     config["rocks"] = {"rock2": config["rocks"]["rock2"]}
-    config["rocks"]["rock2"]["geometry"] = {**config["rocks"]["rock2"]["geometry"],
-                                            "radius": 1.5e-3, "height": 6e-3}
+    config["rocks"]["rock2"]["geometry"] = {
+        **config["rocks"]["rock2"]["geometry"],
+        "radius": 1.5e-3,
+        "height": 6e-3,
+    }
     report = packing_benchmark(tmp_path, config, seed=1, packer_names=("failcast",))
     table = pd.read_csv(tmp_path / "packing.csv")
     assert list(table["rock"]) == ["rock2"] and list(table["packer"]) == ["failcast"]

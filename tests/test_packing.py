@@ -1,14 +1,8 @@
 import numpy as np
 import pytest
 
-from failcast.packing import (
-    Packing,
-    coordination_number,
-    find_bonds,
-    max_overlap,
-    pack_cylinder,
-    write_liggghts_data,
-)
+from failcast.bonding import coordination_number, find_bonds, max_overlap, write_liggghts_data
+from failcast.packing import Packing, pack_cylinder
 
 R_MIN, R_MAX = 0.25e-3, 0.5e-3
 
@@ -53,8 +47,12 @@ def test_spheres_do_not_overlap(small_packing):
 
 
 def test_max_overlap_measures_relative_to_the_smaller_sphere():
-    packing = Packing(np.array([[0.0, 0.0, 0.0], [2.8, 0.0, 0.0], [10.0, 0.0, 0.0]]),
-                      np.array([2.0, 1.0, 1.0]), cylinder_radius=20.0, height=20.0)
+    packing = Packing(
+        np.array([[0.0, 0.0, 0.0], [2.8, 0.0, 0.0], [10.0, 0.0, 0.0]]),
+        np.array([2.0, 1.0, 1.0]),
+        cylinder_radius=20.0,
+        height=20.0,
+    )
     assert max_overlap(packing) == pytest.approx(0.2)
 
 
@@ -87,7 +85,8 @@ def test_every_particle_is_bonded(small_packing):
 def test_coordination_number_counts_both_ends_of_a_bond(small_packing):
     bonds = find_bonds(small_packing, 0.05)
     assert coordination_number(len(small_packing.radii), bonds) == pytest.approx(
-        2 * len(bonds) / len(small_packing.radii))
+        2 * len(bonds) / len(small_packing.radii)
+    )
     # Gap-fitted spheres touch several neighbours each.
     assert coordination_number(len(small_packing.radii), bonds) > 4
 
@@ -100,18 +99,22 @@ def test_same_seed_gives_identical_packing(tiny_packing):
 
 def test_other_seed_gives_other_packing(tiny_packing):
     other = pack_cylinder(1.5e-3, 4e-3, R_MIN, R_MAX, seed=4)
-    assert (len(other.radii) != len(tiny_packing.radii)
-            or not np.array_equal(other.positions, tiny_packing.positions))
+    assert len(other.radii) != len(tiny_packing.radii) or not np.array_equal(
+        other.positions, tiny_packing.positions
+    )
 
 
-@pytest.mark.parametrize("arguments, name", [
-    ((0.0, 8e-3, R_MIN, R_MAX), "cylinder_radius"),
-    ((2e-3, -1.0, R_MIN, R_MAX), "height"),
-    ((2e-3, 8e-3, 0.0, R_MAX), "r_min"),
-    ((2e-3, 8e-3, R_MAX, R_MIN), "radius range inverted"),
-    ((2e-3, 8e-3, R_MIN, 2.5e-3), "r_max"),
-    ((2e-3, 3e-3, R_MIN, 1.6e-3), "r_max"),
-])
+@pytest.mark.parametrize(
+    "arguments, name",
+    [
+        ((0.0, 8e-3, R_MIN, R_MAX), "cylinder_radius"),
+        ((2e-3, -1.0, R_MIN, R_MAX), "height"),
+        ((2e-3, 8e-3, 0.0, R_MAX), "r_min"),
+        ((2e-3, 8e-3, R_MAX, R_MIN), "radius range inverted"),
+        ((2e-3, 8e-3, R_MIN, 2.5e-3), "r_max"),
+        ((2e-3, 3e-3, R_MIN, 1.6e-3), "r_max"),
+    ],
+)
 def test_bad_packing_parameters_are_named(arguments, name):
     with pytest.raises(ValueError, match=name):
         pack_cylinder(*arguments, seed=0)
@@ -131,8 +134,9 @@ def test_non_positive_density_is_rejected(tiny_packing, tmp_path):
 def read_data_file(path):
     """Header counts, box, atoms and zero-based bonds of a LIGGGHTS data file."""
     lines = path.read_text().splitlines()
-    counts = {line.split()[1]: int(line.split()[0])
-              for line in lines if line.endswith(("atoms", "bonds"))}
+    counts = {
+        line.split()[1]: int(line.split()[0]) for line in lines if line.endswith(("atoms", "bonds"))
+    }
     box = [tuple(map(float, line.split()[:2])) for line in lines if line.endswith("hi")]
     sections, current = {}, None
     for line in lines[1:]:
@@ -153,18 +157,23 @@ def test_data_file_round_trips(tiny_packing, tmp_path):
 
     title, counts, box, atoms, bond_rows = read_data_file(path)
     n = len(tiny_packing.radii)
-    assert title == (f"LIGGGHTS data file: bonded cylinder, {n} particles, "
-                     f"{len(bonds)} bonds (failcast)")
+    assert title == (
+        f"LIGGGHTS data file: bonded cylinder, {n} particles, {len(bonds)} bonds (failcast)"
+    )
     assert counts == {"atoms": n, "bonds": len(bonds)}
     half_width = 3.0 * tiny_packing.cylinder_radius
-    assert box == [(-half_width, half_width), (-half_width, half_width),
-                   (-0.5 * tiny_packing.height, 1.5 * tiny_packing.height)]
+    assert box == [
+        (-half_width, half_width),
+        (-half_width, half_width),
+        (-0.5 * tiny_packing.height, 1.5 * tiny_packing.height),
+    ]
     np.testing.assert_array_equal(atoms[:, 0], np.arange(1, n + 1))
     np.testing.assert_array_equal(atoms[:, 1], 1)
     np.testing.assert_array_equal(atoms[:, 2:5], tiny_packing.positions)
     np.testing.assert_array_equal(atoms[:, 5], 2 * tiny_packing.radii)
     np.testing.assert_array_equal(atoms[:, 6], 2650.0)
-    np.testing.assert_array_equal(bond_rows[:, :2], np.column_stack([np.arange(1, len(bonds) + 1),
-                                                                     np.ones(len(bonds))]))
+    np.testing.assert_array_equal(
+        bond_rows[:, :2], np.column_stack([np.arange(1, len(bonds) + 1), np.ones(len(bonds))])
+    )
     np.testing.assert_array_equal(bond_rows[:, 2:] - 1, bonds)
     assert [entry.name for entry in tmp_path.iterdir()] == ["rock.data"]

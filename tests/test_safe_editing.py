@@ -22,6 +22,7 @@ from failcast import config as configuration
 from failcast import engine, study
 from failcast.dataset import assemble
 from failcast.outputs import OutputError, read_json
+from failcast.sample_size import estimated_particles
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
@@ -62,8 +63,12 @@ def test_a_changed_micro_parameter_must_stay_in_its_range():
     assert "rocks.rock1.significant_change.nu_b" in message and "2.5" in message
     assert "0.625" in message  # the nu_b the run would get
     # a training draw of nu_b = 0.25 x (1 +- 1.0) would reach 0.5
-    message = refused(lambda c: c["rocks"]["rock2"]["micro"].update(nu_b=0.45)
-                      or c["study"]["designs"]["generalise"]["spread"].update(nu_b=0.2))
+    message = refused(
+        lambda c: (
+            c["rocks"]["rock2"]["micro"].update(nu_b=0.45)
+            or c["study"]["designs"]["generalise"]["spread"].update(nu_b=0.2)
+        )
+    )
     assert "study.designs.generalise.spread.nu_b" in message
     assert "rocks.rock2.micro.nu_b" in message
 
@@ -76,8 +81,90 @@ def test_folds_are_no_more_than_the_runs_they_fold():
 def test_the_time_step_fraction_must_pass_the_engine_guard():
     message = refused(lambda c: c["loading"].update(dt_fraction=5))
     assert "loading.dt_fraction: 5" in message and "loading.dt_safety 1.0" in message
-    message = refused(lambda c: c["benchmark"]["knobs"].update(dt_fraction=[1.5]))
-    assert "benchmark.knobs.dt_fraction: 1.5" in message
+    message = refused(lambda c: c["tradeoff"]["knobs"].update(dt_fraction=[1.5]))
+    assert "tradeoff.knobs.dt_fraction: 1.5" in message
+
+
+def test_a_time_step_past_the_stable_one_is_refused_even_with_the_guard_lifted():
+    # issue 32: 20x critical, allowed by dt_safety 20, ended in "Bond atoms missing"
+    message = refused(lambda c: c["loading"].update(dt_fraction=20.0, dt_safety=20.0))
+    assert message == (
+        "loading.dt_fraction: 20.0 is above 1.4, the largest fraction of the critical time "
+        "step at which runs stayed stable (docs/performance.md#stability): a larger step "
+        "blows the sample apart, whatever dt_safety allows"
+    )
+
+
+def test_the_checkpoints_must_fit_below_the_step_cap():
+    # issue 32: with 5000 and 1000 the run went to step 5000, then was refused for making energy
+    message = refused(lambda c: c["loading"].update(checkpoint_every=5000, max_steps=1000))
+    assert message.startswith("loading.checkpoint_every: 5000 is more than loading.max_steps 1000")
+    message = refused(lambda c: c["loading"].update(checkpoint_every=5000, max_steps=20000))
+    assert "fewer than 10 checkpoints within loading.max_steps 20000" in message
+    message = refused(lambda c: c["loading"].update(ramp_steps=20000, max_steps=20000))
+    assert message.startswith("loading.ramp_steps: 20000 is not below loading.max_steps 20000")
+    message = refused(lambda c: c["tradeoff"]["knobs"].update(checkpoint_every=[500000]))
+    assert message.startswith("tradeoff.knobs.checkpoint_every: 500000 is more than loading")
+
+
+def test_a_bond_gap_tolerance_beyond_a_contact_is_refused():
+    message = refused(lambda c: c["sample"].update(gap_tolerance=50))
+    assert message == (
+        "sample.gap_tolerance: 50 is greater than the maximum of 0.5 (allowed: number, >= 0, <= 0.5)"
+    )
+
+
+def test_a_schema_error_is_one_line_with_the_dotted_key_and_the_nearest_known_one():
+    # it used to print the whole schema, 158 lines, with no path
+    message = refused(lambda c: c["loading"].update(platen_sped=0.1))
+    assert message.startswith(
+        "loading.platen_sped: unknown key; did you mean 'platen_speed'? known: platen_speed, "
+    )
+    assert len(message.splitlines()) == 1
+    message = refused(lambda c: c["calibration"].update(poisson="nearest"))
+    assert message == (
+        "calibration.poisson: 'nearest' is not one of ['required', 'closest'] "
+        "(allowed: required, closest)"
+    )
+    assert refused(lambda c: c["rocks"]["rock1"]["laboratory"].update(ucs=[1.0])) == (
+        "rocks.rock1.laboratory.ucs: [1.0] is too short (allowed: list of number (2 items))"
+    )
+
+
+def test_a_sample_too_large_is_refused_with_its_cost_until_the_limit_is_raised():
+    # tens of millions of particles used to start silently
+    huge = {"radius": 100e-3, "height": 200e-3}
+    message = refused(lambda c: c["rocks"]["rock2"]["geometry"].update(huge))
+    assert message.startswith("rocks.rock2.geometry: an estimated 21,368,9")
+    assert "GB of memory and" in message and "days of engine time per run" in message
+    assert "raise sample.max_particles to run it" in message
+    config = copy.deepcopy(DEFAULT)
+    config["rocks"]["rock2"]["geometry"].update(huge)
+    config["sample"]["max_particles"] = 30_000_000
+    configuration.validate(config)  # confirmed
+    message = refused(lambda c: c.update(size_effect={"sizes": [{"scale": 10.0, "seeds": 1}]}))
+    assert message.startswith("size_effect.sizes scale 10.0 x rocks.rock1.geometry: an estimated")
+
+
+def test_the_estimate_of_a_samples_particles_is_near_the_papers_counts():
+    for rock_id, rock in DEFAULT["rocks"].items():
+        estimate = estimated_particles(rock["geometry"])
+        assert estimate == pytest.approx(rock["paper"]["particles"], rel=0.13), rock_id
+
+
+def test_a_bad_geometry_override_is_blamed_on_the_override():
+    override = {"radius": 1.5e-3, "height": 6e-3, "r_min": 0.7e-3, "r_max": 0.6e-3}
+    message = refused(lambda c: c["sample"].update(geometry_override=override))
+    assert message == (
+        "sample.geometry_override: radius range inverted "
+        "(sample.geometry_override.r_min 0.0007 > sample.geometry_override.r_max 0.0006)"
+    )
+    too_big = {**override, "r_min": 0.3e-3, "r_max": 2e-3}
+    message = refused(lambda c: c["sample"].update(geometry_override=too_big))
+    assert message.splitlines()[0] == (
+        "sample.geometry_override.r_max: 0.002 does not fit the cylinder (radius 0.0015, "
+        "height 0.006)"
+    )
 
 
 def test_the_largest_particle_must_fit_the_cylinder():
@@ -85,13 +172,18 @@ def test_the_largest_particle_must_fit_the_cylinder():
     assert "rocks.rock3.geometry.r_max: 0.006" in message and "radius 0.005" in message
 
 
-def test_benchmark_names_must_be_known():
-    message = refused(lambda c: c["benchmark"]["reference"].update(dt_fractoin=0.2))
-    assert "benchmark.reference.dt_fractoin" in message
-    message = refused(lambda c: c["benchmark"]["knobs"].update(skin_fractoin=[0.2]))
-    assert "benchmark.knobs.skin_fractoin" in message
-    message = refused(lambda c: c["benchmark"].update(rock="rock9"))
-    assert "benchmark.rock: 'rock9'" in message
+def test_tradeoff_names_must_be_known():
+    message = refused(lambda c: c["tradeoff"]["reference"].update(dt_fractoin=0.2))
+    assert "tradeoff.reference.dt_fractoin" in message
+    message = refused(lambda c: c["tradeoff"]["knobs"].update(skin_fractoin=[0.2]))
+    assert "tradeoff.knobs.skin_fractoin" in message
+    message = refused(lambda c: c["tradeoff"].update(rock="rock9"))
+    assert "tradeoff.rock: 'rock9'" in message
+
+
+def test_the_old_benchmark_section_is_refused_with_its_new_name():
+    message = refused(lambda c: c.update(benchmark=c.pop("tradeoff")))
+    assert "'benchmark:'" in message and "'tradeoff:'" in message
 
 
 def test_two_rocks_cannot_claim_one_paper_number():
@@ -101,7 +193,8 @@ def test_two_rocks_cannot_claim_one_paper_number():
 
 def test_a_key_given_twice_is_refused(tmp_path):
     text = configuration.DEFAULT_CONFIG.read_text().replace(
-        "  stop_fraction: 0.6\n", "  stop_fraction: 0.6\n  stop_fraction: 0.3\n")
+        "  stop_fraction: 0.6\n", "  stop_fraction: 0.6\n  stop_fraction: 0.3\n"
+    )
     path = tmp_path / "config.yaml"
     path.write_text(text)
     with pytest.raises(configuration.ConfigError, match="'stop_fraction' given twice"):
@@ -146,12 +239,18 @@ def run_folder(tmp_path):
     folder.mkdir(parents=True)
     # a run that peaks and fails: every failure definition finds its event
     stress = [1.0, 2.0, 3.0, 1.0, 0.5]
-    pd.DataFrame({"step": [1000, 2000, 3000, 4000, 5000], "time": [1e-5, 2e-5, 3e-5, 4e-5, 5e-5],
-                  "stress": stress, "broken_bonds": [0, 1, 5, 40, 60]}).to_parquet(
-        folder / "checkpoints.parquet", index=False)
+    pd.DataFrame(
+        {
+            "step": [1000, 2000, 3000, 4000, 5000],
+            "time": [1e-5, 2e-5, 3e-5, 4e-5, 5e-5],
+            "stress": stress,
+            "broken_bonds": [0, 1, 5, 40, 60],
+        }
+    ).to_parquet(folder / "checkpoints.parquet", index=False)
     (folder / "macro.json").write_text(
         '{"run": "rock1_train01", "rock": "rock1", "split": "training", "kind": "training",'
-        ' "design": "paper"}\n')
+        ' "design": "paper", "sample": {"seed": 1}}\n'
+    )
     return folder
 
 
@@ -196,8 +295,9 @@ def test_a_failure_without_an_error_line_gives_the_last_lines(tmp_path):
     deck = tmp_path / "in.nothing"
     deck.write_text("print hello\n")
     crashing = tmp_path / "crashing"
-    crashing.write_text("#!/bin/sh\necho 'reading the data file'\necho 'out of memory' >&2\n"
-                        "exit 3\n")
+    crashing.write_text(
+        "#!/bin/sh\necho 'reading the data file'\necho 'out of memory' >&2\nexit 3\n"
+    )
     crashing.chmod(0o755)
     with pytest.raises(engine.EngineError) as error:
         engine.run_deck(deck, binary=crashing)
@@ -247,8 +347,14 @@ def test_a_killed_engine_names_the_signal(tmp_path, liggghts):
 
 def _python(*code: str, cache: Path, **kwargs) -> subprocess.CompletedProcess:
     env = {**os.environ, "FAILCAST_CACHE": str(cache), "PYTHONPATH": str(REPO / "src")}
-    return subprocess.run([sys.executable, *code], env=env, capture_output=True, text=True,
-                          cwd=kwargs.pop("cwd", None), **kwargs)
+    return subprocess.run(
+        [sys.executable, *code],
+        env=env,
+        capture_output=True,
+        text=True,
+        cwd=kwargs.pop("cwd", None),
+        **kwargs,
+    )
 
 
 @pytest.mark.engine
@@ -258,14 +364,22 @@ def test_a_moved_engine_cache_is_repaired_by_failcast_engine_build(tmp_path, lig
     (first / "engine" / key).mkdir(parents=True)
     shutil.copy2(liggghts, first / "engine" / key / "liggghts")
     record = tmp_path / "liggghts.json"
-    recorded = _python("-c", "import sys; from failcast.engine.builder import write_record; "
-                       "write_record(sys.argv[1])", str(record), cache=first)
+    recorded = _python(
+        "-c",
+        "import sys; from failcast.engine.builder import write_record; write_record(sys.argv[1])",
+        str(record),
+        cache=first,
+    )
     assert recorded.returncode == 0, recorded.stderr
     deck = tmp_path / "in.hello"
     deck.write_text("print 'the engine runs'\n")
-    run_from_record = ("-c", "import sys; from failcast.engine import binary_from_record, "
-                       "run_deck; run_deck(sys.argv[2], binary=binary_from_record(sys.argv[1]))",
-                       str(record), str(deck))
+    run_from_record = (
+        "-c",
+        "import sys; from failcast.engine import binary_from_record, "
+        "run_deck; run_deck(sys.argv[2], binary=binary_from_record(sys.argv[1]))",
+        str(record),
+        str(deck),
+    )
     moved = tmp_path / "moved-cache"
     first.rename(moved)
     build = _python("-m", "failcast.engine", "build", cache=moved)  # finds the moved binary

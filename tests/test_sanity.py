@@ -15,9 +15,15 @@ def elastic_run(rows=20, kinetic_share=0.01):
     """A linear-elastic loading: stress k * displacement, a little kinetic energy."""
     displacement = np.linspace(1e-6, 2e-5, rows)
     stiffness = 1.0e12  # Pa/m
-    table = pd.DataFrame({"step": np.arange(1, rows + 1) * 1000, "displacement": displacement,
-                          "stress": stiffness * displacement, "particles": 100})
-    work = 0.5 * stiffness * AREA * displacement ** 2
+    table = pd.DataFrame(
+        {
+            "step": np.arange(1, rows + 1) * 1000,
+            "displacement": displacement,
+            "stress": stiffness * displacement,
+            "particles": 100,
+        }
+    )
+    work = 0.5 * stiffness * AREA * displacement**2
     table["kinetic_energy"] = kinetic_share * work
     return table, work
 

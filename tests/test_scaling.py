@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from failcast import config as configuration
-from failcast.scaling import PeakMemory, scaling_benchmark
+from failcast.bench.scaling import PeakMemory, scaling_benchmark
 
 ALLOCATED = 200 * 2**20
 
@@ -27,10 +27,16 @@ def test_the_peak_memory_of_a_process_is_what_it_allocated(tmp_path):
 @pytest.mark.mpi
 def test_a_sweep_grows_with_the_cube_of_the_scale_on_one_and_two_ranks(tmp_path, liggghts):
     config = configuration.load(configuration.DEFAULT_CONFIG)
-    report = scaling_benchmark(tmp_path, config, "rock1", targets=(400, 1600), steps=2000,
-                               packer="failcast")
+    report = scaling_benchmark(
+        tmp_path, config, "rock1", targets=(400, 1600), steps=2000, packer="failcast"
+    )
     rows = report["rows"]
-    assert [(row["target"], row["ranks"]) for row in rows] == [(400, 1), (400, 2), (1600, 1), (1600, 2)]
+    assert [(row["target"], row["ranks"]) for row in rows] == [
+        (400, 1),
+        (400, 2),
+        (1600, 1),
+        (1600, 2),
+    ]
     # counts follow the volume of the scaled cylinder, apart from wall effects
     # (rock 1's largest grains are 2 mm across a 3.3 mm radius at 400 particles)
     for row in rows:
@@ -39,7 +45,9 @@ def test_a_sweep_grows_with_the_cube_of_the_scale_on_one_and_two_ranks(tmp_path,
     for row in rows:
         assert row["timed_steps"] == 1000  # the first checkpoint interval left out
         assert row["us_per_particle_step"] > 0 and row["bytes_per_particle"] > 0
-        assert row["core_us_per_particle_step"] == pytest.approx(row["ranks"] * row["us_per_particle_step"])
+        assert row["core_us_per_particle_step"] == pytest.approx(
+            row["ranks"] * row["us_per_particle_step"]
+        )
     assert rows[0]["parallel_efficiency"] == 1.0 and rows[1]["parallel_efficiency"] > 0
     assert (tmp_path / "scaling.md").read_text().count("\n|") == 6  # header, rule, four rows
 
@@ -53,12 +61,21 @@ def test_a_baseline_engine_runs_beside_this_one_at_every_size(tmp_path, liggghts
     other.parent.mkdir()
     other.write_bytes(Path(liggghts).read_bytes())
     other.chmod(0o755)
-    report = scaling_benchmark(tmp_path / "sweep", config, "rock1", targets=(400,), ranks=(1,),
-                               steps=2000, packer="failcast", baselines=[other])
+    report = scaling_benchmark(
+        tmp_path / "sweep",
+        config,
+        "rock1",
+        targets=(400,),
+        ranks=(1,),
+        steps=2000,
+        packer="failcast",
+        baselines=[other],
+    )
     rows = report["rows"]
     assert [row["engine"] for row in rows] == ["other-build", Path(liggghts).parent.name]
     assert rows[0]["particles"] == rows[1]["particles"] and rows[0]["bonds"] == rows[1]["bonds"]
     assert rows[0]["speedup"] == 1.0
-    assert rows[1]["speedup"] == pytest.approx(rows[0]["us_per_particle_step"]
-                                               / rows[1]["us_per_particle_step"])
+    assert rows[1]["speedup"] == pytest.approx(
+        rows[0]["us_per_particle_step"] / rows[1]["us_per_particle_step"]
+    )
     assert "engine other-build:" in report["markdown"]

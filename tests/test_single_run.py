@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
+import failcast
 from failcast import config as configuration
 from failcast.cli import main as rock_cli
 from failcast.engine import EngineError
@@ -25,7 +26,7 @@ from failcast.macro import (
 from failcast.parameters import MicroParameters
 from failcast.quantities import CHECKPOINT_COLUMNS, FEATURES
 from failcast.simulation import run_compression
-from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
+from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK, small_rock_config
 
 
 def compress(folder, micro=SMALL_ROCK, **loading):
@@ -47,8 +48,17 @@ def test_run_writes_its_table_and_summary(reference):
     assert np.isfinite(table[FEATURES].to_numpy()).all()
     assert (np.diff(table.bonds) >= 0).all() and table.bonds.iloc[-1] > 0
     summary = json.loads((folder / "macro.json").read_text())
-    for key in ("youngs_modulus", "ucs", "poisson_ratio", "critical_strain", "failure_time",
-                "particles", "bonds", "time_step", "wall_time"):
+    for key in (
+        "youngs_modulus",
+        "ucs",
+        "poisson_ratio",
+        "critical_strain",
+        "failure_time",
+        "particles",
+        "bonds",
+        "time_step",
+        "wall_time",
+    ):
         assert np.isfinite(summary[key])
     assert 0.0 < summary["poisson_ratio"] < 0.5
     # the time step is the stated fraction of the engine's critical step
@@ -70,7 +80,8 @@ def test_strength_grows_with_cohesion_while_stiffness_barely_moves(reference, tm
     stronger = compress(tmp_path, dataclasses.replace(SMALL_ROCK, c_b=1.5 * SMALL_ROCK.c_b))
     assert stronger.summary["ucs"] > 1.2 * reference.summary["ucs"]
     assert stronger.summary["youngs_modulus"] == pytest.approx(
-        reference.summary["youngs_modulus"], rel=0.05)
+        reference.summary["youngs_modulus"], rel=0.05
+    )
 
 
 @pytest.mark.engine
@@ -98,7 +109,8 @@ def test_sorting_the_atoms_changes_the_run_by_round_off_only(reference, tmp_path
     drift = (intact.stress_unsorted - intact.stress).abs().max()
     assert drift <= 1e-9 * reference.summary["ucs"]
     assert unsorted.summary["youngs_modulus"] == pytest.approx(
-        reference.summary["youngs_modulus"], rel=1e-7)
+        reference.summary["youngs_modulus"], rel=1e-7
+    )
 
 
 @pytest.mark.engine
@@ -151,11 +163,21 @@ def test_inverted_radius_range_is_named(tmp_path):
 
 def synthetic_checkpoints(burst_at, peak_at, n=20):
     step = np.arange(1, n + 1) * 1000
-    stress = np.where(np.arange(n) <= peak_at, np.arange(n) * 1e6, (2 * peak_at - np.arange(n)) * 1e6)
+    stress = np.where(
+        np.arange(n) <= peak_at, np.arange(n) * 1e6, (2 * peak_at - np.arange(n)) * 1e6
+    )
     broken = np.cumsum(np.where(np.arange(n) == burst_at, 50, 1))
     strain = np.arange(n) * 1e-4
-    return pd.DataFrame({"step": step, "time": step * 1e-8, "strain": strain, "stress": stress,
-                         "lateral_strain": 0.2 * strain, "broken_bonds": broken})
+    return pd.DataFrame(
+        {
+            "step": step,
+            "time": step * 1e-8,
+            "strain": strain,
+            "stress": stress,
+            "lateral_strain": 0.2 * strain,
+            "broken_bonds": broken,
+        }
+    )
 
 
 def test_the_legacy_failure_is_the_largest_breaking_burst_at_or_after_the_peak():
@@ -204,28 +226,24 @@ def test_an_unknown_contact_model_is_refused_by_name():
 
 @pytest.mark.engine
 def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
-    config = yaml.safe_load(configuration.DEFAULT_CONFIG.read_text())
-    config["rocks"] = {"tiny": {
-        "name": "test rock", "micro": dataclasses.asdict(SMALL_ROCK) | {"damping": None},
-        "geometry": {k: getattr(SMALL_CYLINDER, k) for k in ("radius", "height", "r_min",
-                                                             "r_max", "density")},
-        "significant_change": {"c_b": 1.3}, "laboratory": {}}}
-    del config["rocks"]["tiny"]["micro"]["damping"]
-    # a rock without laboratory ranges: nothing to calibrate to; and no rock1 for the
-    # benchmark, the ESyS validation and the size effect
-    config["calibration"]["enabled"] = False
-    config["benchmark"]["rock"] = "tiny"
-    config["validation"] = {"rock": "tiny"}
-    config["size_effect"] = {"rock": "tiny"}
-    # nor the paper's ranges of E_b and c_b to draw the paper design's runs within
-    config["study"]["designs"]["paper"]["spread"] = {"E_b": 0.002, "c_b": 0.007}
-    config["sample"]["packer"] = SMALL_CYLINDER.packer  # the test rock's sample, as packed
+    config = small_rock_config()
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(config))
-    assert rock_cli(["tiny", "--config", str(path), "--out", str(tmp_path / "run"),
-                     "--c_b", "50e6"]) == 0
+    assert (
+        rock_cli(
+            ["tiny", "--config", str(path), "--out", str(tmp_path / "run"), "--c_b", "50e6"]
+            + ["--dumps"]
+        )
+        == 0
+    )
     printed = capsys.readouterr()
     assert "ucs" in printed.out and (tmp_path / "run" / "checkpoints.parquet").exists()
+    # --dumps: a frame per checkpoint (the config's dump_every is 0), for OVITO and ParaView
+    frames = tmp_path / "run" / "dumps"
+    checkpoints = len(pd.read_parquet(tmp_path / "run" / "checkpoints.parquet"))
+    assert len(list(frames.glob("particles.*.gz"))) == checkpoints + 1  # and step 0
+    assert len(list(frames.glob("particles.*.vtu"))) == checkpoints + 1
+    assert (frames / "particles.pvd").exists() and (tmp_path / "run" / "final.data").exists()
     summary = json.loads((tmp_path / "run" / "macro.json").read_text())
     assert summary["micro"]["c_b"] == 50e6
     # a progress line per checkpoint on standard error, the peak reached being the UCS
@@ -233,3 +251,21 @@ def test_one_rock_from_the_command_line(tmp_path, liggghts, capsys):
     assert len(progress) == len(pd.read_parquet(tmp_path / "run" / "checkpoints.parquet"))
     assert f"(peak so far {summary['ucs'] / 1e6:.2f})" in progress[-1]
     assert rock_cli(["nope", "--config", str(path), "--out", str(tmp_path / "x")]) == 1
+
+
+def test_failcast_rock_tells_its_version_and_its_config_default(capsys):
+    for flag in ("--version", "--help"):
+        with pytest.raises(SystemExit) as done:
+            rock_cli([flag])
+        assert done.value.code == 0
+    printed = " ".join(capsys.readouterr().out.split())
+    assert printed.startswith(f"failcast-rock {failcast.__version__} usage: failcast-rock")
+    assert "(default: config/config.yaml, in the current folder" in printed
+    assert "--calibration CALIBRATION" in printed and "--stiffness_ratio" in printed
+
+
+def test_a_calibration_report_that_is_not_there_is_named(tmp_path, capsys):
+    missing = tmp_path / "rock1.json"
+    arguments = ["rock1", "--config", str(configuration.DEFAULT_CONFIG), "--out", str(tmp_path)]
+    assert rock_cli([*arguments, "--calibration", str(missing)]) == 1
+    assert f"{missing} is not a readable JSON file" in capsys.readouterr().err

@@ -29,16 +29,17 @@ def slurm_answers() -> bool:
     if shutil.which("sinfo") is None:
         return False
     try:
-        answer = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True,
-                                timeout=30)
+        answer = subprocess.run(
+            ["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=30
+        )
     except subprocess.TimeoutExpired:
         return False
     return answer.returncode == 0 and bool(answer.stdout.strip())
 
 
-pytestmark = [pytest.mark.engine,
-              pytest.mark.skipif(not slurm_answers(),
-                                 reason="no Slurm answers sinfo (tools/slurm_cluster.sh makes one)")]
+pytestmark = pytest.mark.skipif(
+    not slurm_answers(), reason="no Slurm answers sinfo (tools/slurm_cluster.sh makes one)"
+)
 
 
 def read_yaml(path: Path) -> dict:
@@ -48,7 +49,7 @@ def read_yaml(path: Path) -> dict:
 def smoke_through_cluster_profile(folder: Path) -> Path:
     """profiles/slurm with the smoke profile's config, MPI for MPI_RUNS only."""
     profile = read_yaml(REPO / "profiles" / "slurm" / "config.yaml")
-    profile["configfile"] = read_yaml(REPO / "profiles" / "smoke" / "config.yaml")["configfile"]
+    profile["configfile"] = str(REPO / "config" / "smoke.yaml")  # the smoke profile's
     simulate = profile["set-resources"]["simulate"]
     chosen = f"wildcards.run.startswith({MPI_RUNS!r})"
     simulate["tasks"] = f"{simulate['tasks']} if {chosen} else 1"
@@ -63,14 +64,21 @@ def slurm_job_of_each_run(snakemake_log: str) -> dict[str, int]:
     """Slurm job id of each simulation, from the lines that report its submission."""
     # The executor names a job's log directory by its wildcards joined with "_": design, run.
     submitted = re.findall(
-        r"submitted with SLURM jobid (\d+) \(log: \S*/rule_simulate/[a-z]+_(\w+)/", snakemake_log)
+        r"submitted with SLURM jobid (\d+) \(log: \S*/rule_simulate(?:_with_final_state)?/"
+        r"[a-z]+_(\w+)/",
+        snakemake_log,
+    )
     return {run: int(job) for job, run in submitted}
 
 
 def ranks_in_liggghts_log(log: Path) -> set[int]:
     """Process counts of every run segment ("Loop time of T on N procs ...")."""
-    return {int(n) for n in re.findall(r"^Loop time of \S+ on (\d+) procs", log.read_text(),
-                                       flags=re.MULTILINE)}
+    return {
+        int(n)
+        for n in re.findall(
+            r"^Loop time of \S+ on (\d+) procs", log.read_text(), flags=re.MULTILINE
+        )
+    }
 
 
 @pytest.fixture(scope="module")
@@ -78,8 +86,13 @@ def cluster_smoke(tmp_path_factory, liggghts):
     scratch = tmp_path_factory.mktemp("slurm")
     profile = smoke_through_cluster_profile(scratch / "profile")
     workdir = scratch / "smoke"
-    result = subprocess.run(["snakemake", "--profile", str(profile), "--directory", str(workdir)],
-                            cwd=REPO, capture_output=True, text=True, timeout=3600)
+    result = subprocess.run(
+        ["snakemake", "--profile", str(profile), "--directory", str(workdir)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=3600,
+    )
     log = result.stdout + result.stderr
     (scratch / "snakemake.log").write_text(log)
     assert result.returncode == 0, log[-3000:]
@@ -88,7 +101,7 @@ def cluster_smoke(tmp_path_factory, liggghts):
 
 def test_the_smoke_study_completes_through_the_cluster_profile(cluster_smoke):
     workdir, _ = cluster_smoke
-    assert_every_output_written(workdir, designs=["paper"])
+    assert_every_output_written(workdir, designs=["paper"], compared=False)  # rule all only
     runs_per_rock = read_yaml(REPO / "config" / "smoke.yaml")["study"]["training_runs"] + 2
     runs = sorted((workdir / "results" / "paper" / "runs").iterdir())
     assert len(runs) == 4 * runs_per_rock
@@ -106,8 +119,9 @@ def test_every_simulation_is_a_slurm_job(cluster_smoke):
 
 def test_chosen_runs_ran_on_the_profiles_ranks_under_srun_the_rest_alone(cluster_smoke):
     workdir, _ = cluster_smoke
-    ranks = read_yaml(REPO / "profiles" / "slurm" / "config.yaml")["set-resources"][
-        "simulate"]["tasks"]
+    ranks = read_yaml(REPO / "profiles" / "slurm" / "config.yaml")["set-resources"]["simulate"][
+        "tasks"
+    ]
     assert ranks > 1
     runs = sorted((workdir / "results" / "paper" / "runs").iterdir())
     parallel = [run for run in runs if run.name.startswith(MPI_RUNS)]
@@ -121,10 +135,16 @@ def test_chosen_runs_ran_on_the_profiles_ranks_under_srun_the_rest_alone(cluster
 @pytest.mark.parametrize("mpi_plugin", ["none", "pmix"])
 def test_lone_ranks_start_one_after_another_inside_a_job_step(mpi_plugin, liggghts):
     """As a calibration does inside its job: here under either MpiDefault a site may have."""
-    twice = ("import sys; from failcast import engine; "
-             "print(engine.version(sys.argv[1])); print(engine.version(sys.argv[1]))")
-    step = subprocess.run(["srun", "-n1", f"--mpi={mpi_plugin}", sys.executable, "-c", twice,
-                           str(liggghts)], cwd=REPO, capture_output=True, text=True,
-                          timeout=600)
+    twice = (
+        "import sys; from failcast import engine; "
+        "print(engine.version(sys.argv[1])); print(engine.version(sys.argv[1]))"
+    )
+    step = subprocess.run(
+        ["srun", "-n1", f"--mpi={mpi_plugin}", sys.executable, "-c", twice, str(liggghts)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert step.returncode == 0, step.stderr[-2000:]
     assert step.stdout.count("LIGGGHTS (") == 2, step.stdout

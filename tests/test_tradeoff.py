@@ -8,7 +8,7 @@ import pytest
 
 from failcast.parameters import Loading
 from failcast.quantities import FEATURES
-from failcast.tradeoff import (
+from failcast.validation.tradeoff import (
     FEATURE_SLACK,
     SAME_RATE_REFERENCE,
     feature_error,
@@ -25,19 +25,29 @@ from small_rock import SMALL_CYLINDER
 
 def sweep_table():
     # gain_worst: the smallest speed-up over the study's value among the packings
-    columns = ["knob", "value", "study_setting", "wall_time", "gain_worst",
-               "youngs_modulus_error", "ucs_error", "feature_error"]
-    rows = [("dt_fraction", 0.5, True, 40.0, 1.0, 0.001, 0.015, 0.60),
-            ("dt_fraction", 0.7, False, 30.0, 1.25, 0.001, 0.011, 0.62),
-            ("dt_fraction", 1.0, False, 24.0, 1.5, 0.001, 0.038, 0.62),  # misses UCS
-            ("dt_fraction", 1.4, False, 18.0, 2.0, 0.001, 0.001, 0.90),  # features drift
-            ("skin_fraction", 0.2, False, 39.0, 0.97, 0.0, 0.01, 0.6),
-            ("skin_fraction", 0.5, True, 40.0, 1.0, 0.0, 0.01, 0.6),
-            # 13 % faster on average, but slower than the study's value on one packing
-            ("contact_delay", 1, False, 40.0, 0.7, 0.0, 0.01, 0.6),
-            ("contact_delay", 10, True, 30.0, 1.0, 0.0, 0.01, 0.6),
-            ("contact_delay", 50, False, 26.0, 0.95, 0.0, 0.01, 0.6),
-            ("platen_speed", 0.2, False, 20.0, 1.5, 0.0, 0.007, 0.6)]
+    columns = [
+        "knob",
+        "value",
+        "study_setting",
+        "wall_time",
+        "gain_worst",
+        "youngs_modulus_error",
+        "ucs_error",
+        "feature_error",
+    ]
+    rows = [
+        ("dt_fraction", 0.5, True, 40.0, 1.0, 0.001, 0.015, 0.60),
+        ("dt_fraction", 0.7, False, 30.0, 1.25, 0.001, 0.011, 0.62),
+        ("dt_fraction", 1.0, False, 24.0, 1.5, 0.001, 0.038, 0.62),  # misses UCS
+        ("dt_fraction", 1.4, False, 18.0, 2.0, 0.001, 0.001, 0.90),  # features drift
+        ("skin_fraction", 0.2, False, 39.0, 0.97, 0.0, 0.01, 0.6),
+        ("skin_fraction", 0.5, True, 40.0, 1.0, 0.0, 0.01, 0.6),
+        # 13 % faster on average, but slower than the study's value on one packing
+        ("contact_delay", 1, False, 40.0, 0.7, 0.0, 0.01, 0.6),
+        ("contact_delay", 10, True, 30.0, 1.0, 0.0, 0.01, 0.6),
+        ("contact_delay", 50, False, 26.0, 0.95, 0.0, 0.01, 0.6),
+        ("platen_speed", 0.2, False, 20.0, 1.5, 0.0, 0.007, 0.6),
+    ]
     return pd.DataFrame(rows, columns=columns)
 
 
@@ -73,8 +83,9 @@ def test_the_feature_floor_is_what_round_off_alone_gives():
     assert recommend(table, tolerance=0.02)["dt_fraction"]["value"] == 0.7
     # ... but not past a round-off twin of the study's settings (the atoms sorted
     # at another interval), which errs by 0.75: then round-off alone explains them
-    twin = pd.DataFrame([("sort_every", 100, False, 41.0, 0.98, 0.0, 0.01, 0.75)],
-                        columns=table.columns)
+    twin = pd.DataFrame(
+        [("sort_every", 100, False, 41.0, 0.98, 0.0, 0.01, 0.75)], columns=table.columns
+    )
     assert recommend(pd.concat([table, twin]), tolerance=0.02)["dt_fraction"]["value"] == 1.4
     with pytest.raises(ValueError, match="no row of the study's settings"):
         recommend(table[~table.study_setting], tolerance=0.02)
@@ -109,9 +120,16 @@ def test_sweep_points_change_one_knob():
 def sweep_run(wall_time, youngs, ucs, shift=0.0, platen_speed=0.1, rate_scaled=False):
     """A run's summary and curves; ``rate_scaled`` scales its velocity features
     with the platen speed (else they are those of no particular speed)."""
-    summary = {"wall_time": wall_time, "steps": 1000, "particles": 300, "youngs_modulus": youngs,
-               "ucs": ucs, "critical_strain": 0.004, "failure_time": 4e-4 * 0.1 / platen_speed,
-               "loading": {"platen_speed": platen_speed}}
+    summary = {
+        "wall_time": wall_time,
+        "steps": 1000,
+        "particles": 300,
+        "youngs_modulus": youngs,
+        "ucs": ucs,
+        "critical_strain": 0.004,
+        "failure_time": 4e-4 * 0.1 / platen_speed,
+        "loading": {"platen_speed": platen_speed},
+    }
     return summary, curves(shift, platen_speed if rate_scaled else None)
 
 
@@ -124,11 +142,13 @@ def test_the_summary_averages_signed_errors_over_packings_and_keeps_the_worst():
     runs = {
         "reference": {"seed1": sweep_run(100.0, 10e9, 50e6), "seed2": sweep_run(100.0, 20e9, 60e6)},
         "study": {"seed1": sweep_run(40.0, 10e9, 50e6), "seed2": sweep_run(50.0, 20e9, 60e6)},
-        "dt_fraction__1.0": {"seed1": sweep_run(20.0, 10.4e9, 50e6),
-                             "seed2": sweep_run(50.0, 19.6e9, 60e6)},
+        "dt_fraction__1.0": {
+            "seed1": sweep_run(20.0, 10.4e9, 50e6),
+            "seed2": sweep_run(50.0, 19.6e9, 60e6),
+        },
     }
-    benchmark = {"rock": "rock1", "tolerance": 0.02, "knobs": {"dt_fraction": [1.0]}}
-    sweep = summarise(runs, benchmark, Loading(dt_fraction=0.7))
+    settings = {"rock": "rock1", "tolerance": 0.02, "knobs": {"dt_fraction": [1.0]}}
+    sweep = summarise(runs, settings, Loading(dt_fraction=0.7))
     row = sweep.table.set_index("value").loc[1.0]
     assert row.youngs_modulus_error == pytest.approx(0.01)
     assert row.youngs_modulus_worst == pytest.approx(0.04)
@@ -148,13 +168,17 @@ def test_round_off_twins_set_the_feature_floor_and_are_tabled_per_packing():
     # bitwise alone on packing 2
     runs = {
         "reference": {"seed1": sweep_run(100.0, 10e9, 50e6), "seed2": sweep_run(100.0, 20e9, 60e6)},
-        "study": {"seed1": sweep_run(40.0, 10e9, 50e6, shift=0.05),
-                  "seed2": sweep_run(50.0, 20e9, 60e6, shift=0.05)},
-        "sort_every__0": {"seed1": sweep_run(40.0, 10e9, 50e6, shift=0.3),
-                          "seed2": sweep_run(50.0, 20e9, 60e6, shift=0.05)},
+        "study": {
+            "seed1": sweep_run(40.0, 10e9, 50e6, shift=0.05),
+            "seed2": sweep_run(50.0, 20e9, 60e6, shift=0.05),
+        },
+        "sort_every__0": {
+            "seed1": sweep_run(40.0, 10e9, 50e6, shift=0.3),
+            "seed2": sweep_run(50.0, 20e9, 60e6, shift=0.05),
+        },
     }
-    benchmark = {"rock": "rock1", "tolerance": 0.02, "knobs": {"sort_every": [0]}}
-    sweep = summarise(runs, benchmark, Loading())
+    settings = {"rock": "rock1", "tolerance": 0.02, "knobs": {"sort_every": [0]}}
+    sweep = summarise(runs, settings, Loading())
     twins = sweep.round_off.set_index("seed")
     assert list(twins.point) == ["sort_every__0"] * 2
     assert (twins.loc["seed2", FEATURES] == 0).all()
@@ -168,21 +192,30 @@ def test_round_off_twins_set_the_feature_floor_and_are_tabled_per_packing():
 def test_point_names_round_trip_and_the_reference_changes_only_its_settings():
     assert parse_point(point_name("contact_delay", 50)) == ("contact_delay", 50.0)
     assert sweep_points({"reference": {}, "knobs": {"dt_fraction": [0.5, 1.0]}}, 0.1) == [
-        "reference", "study", "dt_fraction__0.5", "dt_fraction__1.0"]
+        "reference",
+        "study",
+        "dt_fraction__0.5",
+        "dt_fraction__1.0",
+    ]
     _, loading = point_run_settings("reference", SMALL_CYLINDER, Loading(), {"dt_fraction": 0.2})
     assert loading == Loading(dt_fraction=0.2)
     assert point_run_settings("study", SMALL_CYLINDER, Loading(), {})[1] == Loading()
 
 
 def test_every_platen_speed_of_the_sweep_gets_a_converged_reference_of_its_own():
-    benchmark = {"reference": {"dt_fraction": 0.2, "platen_speed": 0.05},
-                 "knobs": {"platen_speed": [0.05, 0.2], "dt_fraction": [1.0]}}
-    points = sweep_points(benchmark, 0.1)
+    settings = {
+        "reference": {"dt_fraction": 0.2, "platen_speed": 0.05},
+        "knobs": {"platen_speed": [0.05, 0.2], "dt_fraction": [1.0]},
+    }
+    points = sweep_points(settings, 0.1)
     # the study's speed and the swept 0.2; 0.05 is the reference's own
-    assert [p for p in points if p.startswith(SAME_RATE_REFERENCE)] == [same_rate(0.1),
-                                                                       same_rate(0.2)]
-    _, loading = point_run_settings(same_rate(0.2), SMALL_CYLINDER, Loading(platen_speed=0.1),
-                                    benchmark["reference"])
+    assert [p for p in points if p.startswith(SAME_RATE_REFERENCE)] == [
+        same_rate(0.1),
+        same_rate(0.2),
+    ]
+    _, loading = point_run_settings(
+        same_rate(0.2), SMALL_CYLINDER, Loading(platen_speed=0.1), settings["reference"]
+    )
     assert loading == Loading(dt_fraction=0.2, platen_speed=0.2)
 
 
@@ -190,17 +223,26 @@ def rate_sweep():
     """One packing: a half-speed reference, the study at 0.1 m/s that differs from
     its converged same-rate reference only by a small shift, dt 1.0 that drifts
     (faster on every packing, E and UCS exact), and a point at 0.2 m/s."""
+
     def run(wall_time, speed, shift=0.0):
         return {"seed1": sweep_run(wall_time, 10e9, 50e6, shift, speed, rate_scaled=True)}
 
-    return {"reference": run(100.0, 0.05), "study": run(40.0, 0.1, shift=0.002),
-            same_rate(0.1): run(60.0, 0.1), same_rate(0.2): run(35.0, 0.2),
-            "dt_fraction__1.0": run(20.0, 0.1, shift=0.02), "platen_speed__0.2": run(20.0, 0.2)}
+    return {
+        "reference": run(100.0, 0.05),
+        "study": run(40.0, 0.1, shift=0.002),
+        same_rate(0.1): run(60.0, 0.1),
+        same_rate(0.2): run(35.0, 0.2),
+        "dt_fraction__1.0": run(20.0, 0.1, shift=0.02),
+        "platen_speed__0.2": run(20.0, 0.2),
+    }
 
 
-RATE_BENCHMARK = {"rock": "rock1", "tolerance": 0.02,
-                  "reference": {"dt_fraction": 0.2, "platen_speed": 0.05},
-                  "knobs": {"dt_fraction": [1.0], "platen_speed": [0.2]}}
+RATE_BENCHMARK = {
+    "rock": "rock1",
+    "tolerance": 0.02,
+    "reference": {"dt_fraction": 0.2, "platen_speed": 0.05},
+    "knobs": {"dt_fraction": [1.0], "platen_speed": [0.2]},
+}
 
 
 def test_runs_that_differ_by_the_platen_speed_alone_err_only_in_the_rate_column():
@@ -209,8 +251,12 @@ def test_runs_that_differ_by_the_platen_speed_alone_err_only_in_the_rate_column(
     # its curves are its same-rate reference's: no numerical error, all of it the rate's
     assert speed_point.feature_error == pytest.approx(0.0, abs=1e-12)
     assert speed_point.rate_feature_error > 0.5
-    assert feature_error(rate_sweep()["platen_speed__0.2"]["seed1"][1],
-                         rate_sweep()["reference"]["seed1"][1]) > 0.5
+    assert (
+        feature_error(
+            rate_sweep()["platen_speed__0.2"]["seed1"][1], rate_sweep()["reference"]["seed1"][1]
+        )
+        > 0.5
+    )
     assert speed_point.failure_time_error == pytest.approx(0.0, abs=1e-12)  # compared as a strain
     study = table[table.study_setting].iloc[0]
     assert 0 < study.feature_error < 0.1 < study.rate_feature_error
@@ -227,7 +273,8 @@ def test_the_rate_no_longer_hides_a_drift_of_the_features():
     runs = rate_sweep()
     half_speed = runs["reference"]["seed1"][1]
     assert feature_error(runs["dt_fraction__1.0"]["seed1"][1], half_speed) < (
-        FEATURE_SLACK * feature_error(runs["study"]["seed1"][1], half_speed))
+        FEATURE_SLACK * feature_error(runs["study"]["seed1"][1], half_speed)
+    )
     sweep = summarise(runs, RATE_BENCHMARK, Loading(dt_fraction=0.7))
     assert sweep.recommendation["recommended"]["dt_fraction"]["value"] == 0.7
 

@@ -4,5 +4,5 @@
 # dependencies with apt-get and is cached under .cache/engine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-python3 -m pip install --quiet --disable-pip-version-check -e '.[test]'
+bash tools/install.sh
 failcast-engine build

@@ -3,7 +3,8 @@
 ``python tools/output_fingerprint.py DIR`` prints one hash per file under
 ``DIR/results``; ``python tools/output_fingerprint.py DIR_A DIR_B`` compares
 two working directories (e.g. two smoke runs, before and after a refactor)
-and exits 1 if any result differs.
+and exits 1 if any result differs. ``--rename OLD=NEW`` (repeatable) compares
+DIR_A's results folder OLD with DIR_B's NEW (a renamed output folder).
 
 What is hashed is what a result means, not its bytes where the bytes carry
 more than that:
@@ -18,7 +19,8 @@ more than that:
 - PNG: the pixels (savefig metadata may differ), except plots whose axis is
   a run time (``VOLATILE_FILES``);
 - joblib (models, SHAP values): the arrays, parameters and scores they hold;
-- LIGGGHTS logs and Snakemake's own files are left out (timings).
+- LIGGGHTS logs and Snakemake's own files are left out (timings), and so is
+  each design's ``environment.json`` (the machine and install it ran on).
 """
 
 from __future__ import annotations
@@ -34,9 +36,18 @@ import pandas as pd
 
 # fields that measure the machine or the install, not the study
 VOLATILE_KEYS = {"wall_time", "engine", "binary", "version", "compile_seconds", "project_commit"}
-VOLATILE_LINE = re.compile(r"run time|wall time|wall_time", re.IGNORECASE)
-VOLATILE_COLUMNS = {"wall_time", "speedup", "gain_over_study", "gain_worst"}
-VOLATILE_FILES = {"benchmark/pareto.png"}  # run time on one axis
+# lines that report run times, and the header of a data file the engine wrote
+# (it names the engine's version line)
+VOLATILE_LINE = re.compile(
+    r"run time|wall time|wall_time|^LAMMPS data file via write_data", re.IGNORECASE
+)
+# columns that report run times or costs
+VOLATILE_COLUMN = re.compile(
+    r"wall.?time|speedup|gain_over_study|gain_worst|per.particle.step", re.IGNORECASE
+)
+VOLATILE_FILES = {"pareto.png"}  # the tradeoff plot: run time on one axis
+# the machine and install a design ran on, not what it found
+MACHINE_FILES = {"environment.json"}
 SKIPPED_SUFFIXES = {".log"}
 
 
@@ -65,7 +76,9 @@ def _object_digest(value) -> bytes:
     if isinstance(value, pd.DataFrame):
         return _frame_digest(value)
     if isinstance(value, np.ndarray):
-        return repr((value.shape, str(value.dtype))).encode() + np.ascontiguousarray(value).tobytes()
+        return (
+            repr((value.shape, str(value.dtype))).encode() + np.ascontiguousarray(value).tobytes()
+        )
     if isinstance(value, dict):
         return b"".join(repr(k).encode() + _object_digest(v) for k, v in sorted(value.items()))
     if isinstance(value, (list, tuple)):
@@ -76,7 +89,9 @@ def _object_digest(value) -> bytes:
         trees = [t.tree_ for t in value.estimators_]
         return repr(sorted(value.get_params().items())).encode() + b"".join(
             np.ascontiguousarray(getattr(t, a)).tobytes()
-            for t in trees for a in ("threshold", "feature", "value"))
+            for t in trees
+            for a in ("threshold", "feature", "value")
+        )
     return repr(value).encode()
 
 
@@ -89,8 +104,10 @@ def fingerprint(path: Path) -> str:
         return _digest(json.dumps(content, sort_keys=True).encode())
     if suffix == ".csv":
         table = pd.read_csv(path)
-        timed = table.astype(str).apply(lambda column: column.str.contains(VOLATILE_LINE)).any(axis=1)
-        table = table[~timed].drop(columns=VOLATILE_COLUMNS & set(table.columns))
+        timed = (
+            table.astype(str).apply(lambda column: column.str.contains(VOLATILE_LINE)).any(axis=1)
+        )
+        table = table[~timed].drop(columns=[c for c in table.columns if VOLATILE_COLUMN.search(c)])
         return _digest(_frame_digest(table))
     if suffix == ".png":
         from matplotlib.image import imread
@@ -111,19 +128,39 @@ def _stable_text(path: Path) -> str:
 
 def fingerprints(workdir: Path) -> dict[str, str]:
     results = Path(workdir) / "results"
-    return {name: fingerprint(p) for p in sorted(results.rglob("*"))
-            if _compared(p, name := str(p.relative_to(results)))}
+    return {
+        name: fingerprint(p)
+        for p in sorted(results.rglob("*"))
+        if _compared(p, name := str(p.relative_to(results)))
+    }
 
 
 def _compared(path: Path, name: str) -> bool:
     if not path.is_file() or path.name.startswith(".") or path.suffix in SKIPPED_SUFFIXES:
         return False
-    if name in VOLATILE_FILES:
+    if path.name in VOLATILE_FILES | MACHINE_FILES:
         return False
     return not (path.suffix == ".md" and path.with_suffix(".csv").exists())
 
 
+def renamed(prints: dict[str, str], renames: list[str]) -> dict[str, str]:
+    """``prints`` with each result folder ``OLD`` of ``OLD=NEW`` named ``NEW``."""
+    for rename in renames:
+        old, new = rename.split("=", 1)
+        prints = {
+            new + name[len(old) :] if name.startswith(old + "/") else name: digest
+            for name, digest in prints.items()
+        }
+    return prints
+
+
 def main(argv: list[str]) -> int:
+    renames = [argv[i + 1] for i, arg in enumerate(argv[:-1]) if arg == "--rename"]
+    argv = [
+        arg
+        for i, arg in enumerate(argv)
+        if arg != "--rename" and (i == 0 or argv[i - 1] != "--rename")
+    ]
     if len(argv) == 1:
         for name, digest in fingerprints(Path(argv[0])).items():
             print(f"{digest}  {name}")
@@ -131,7 +168,8 @@ def main(argv: list[str]) -> int:
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
-    before, after = (fingerprints(Path(d)) for d in argv)
+    before = renamed(fingerprints(Path(argv[0])), renames)
+    after = fingerprints(Path(argv[1]))
     differing = sorted(n for n in before.keys() & after.keys() if before[n] != after[n])
     only = sorted(before.keys() ^ after.keys())
     for name in differing:

@@ -50,8 +50,11 @@ struct BondGranBrittle::BondTerms {
   double per_area, radius_per_inertia, radius_per_polar;  // sigma, tau from forces
   double tensile_strength, cohesion, tan_friction;         // c_b/tan_phi_b, c_b, tan_phi_b
   double damp_normal, damp_shear, damp_twist, damp_bend;   // dashpot coefficients
-  // lever arm of each end = its share of the centre distance + a fixed length
+  // lever arm of each end, where its shear force acts = its share of the
+  // centre distance + a fixed length; the arm with which its spin makes
+  // slip = its slip share of the centre distance + the same fixed length
   double lever_share_a, lever_share_b, lever_fixed_a, lever_fixed_b;
+  double slip_share_a, slip_share_b;
   double length0;                                          // rest length
 };
 
@@ -63,7 +66,8 @@ struct BondGranBrittle::SpringLoads {
 
 /* What the force loop works out for one bond besides its springs' new loads
    (which replace the old in their columns): the loads on its ends, and
-   whether it breaks (then the loads are not applied). */
+   whether it breaks (then the loads act in this step or not, as
+   breaking_step says). */
 struct BondGranBrittle::BondOutcome {
   double force_b[3];            // force on b; a receives the opposite
   double torque_a[3], torque_b[3];
@@ -128,7 +132,7 @@ struct PairMotion {
   double axis[3];            // unit vector from a to b
   double length;             // centre distance
   double lever_a, lever_b;   // distances from the centres to where the shear force acts
-  double slip_n, slip_t[3];  // velocity of b's shear-force point relative to a's: along, across the axis
+  double slip_n, slip_t[3];  // velocity of b's slip point relative to a's: along, across the axis
   double spin_n, spin_t[3];  // angular velocity of b relative to a: along, across the axis
   double pair_spin;          // mean angular velocity of the pair about the axis
 };
@@ -194,20 +198,22 @@ inline void bond_axis(const AtomState &a, const AtomState &b, PairMotion &m)
   for (int c = 0; c < 3; c++) m.axis[c] *= inverse_length;
 }
 
-/* The velocities of b's shear-force point and spin relative to a's, split
-   along and across the axis. */
+/* The velocities of b's slip point (on the axis, at b's slip arm from its
+   centre) and spin relative to a's, split along and across the axis. */
 inline void relative_motion(const AtomState &a, const AtomState &b, const BondTerms &k,
                             PairMotion &m)
 {
   const double *v_a = a.v, *v_b = b.v, *omega_a = a.omega, *omega_b = b.omega;
   m.lever_a = k.lever_share_a*m.length + k.lever_fixed_a;
   m.lever_b = k.lever_share_b*m.length + k.lever_fixed_b;
+  const double slip_arm_a = k.slip_share_a*m.length + k.lever_fixed_a;
+  const double slip_arm_b = k.slip_share_b*m.length + k.lever_fixed_b;
   double spin_a[3], spin_b[3];
   MathExtra::cross3(omega_a,m.axis,spin_a);
   MathExtra::cross3(omega_b,m.axis,spin_b);
   double slip[3], rel_spin[3];
   for (int c = 0; c < 3; c++) {
-    slip[c] = (v_b[c] - m.lever_b*spin_b[c]) - (v_a[c] + m.lever_a*spin_a[c]);
+    slip[c] = (v_b[c] - slip_arm_b*spin_b[c]) - (v_a[c] + slip_arm_a*spin_a[c]);
     rel_spin[c] = omega_b[c] - omega_a[c];
   }
   m.slip_n = MathExtra::dot3(slip,m.axis);
@@ -338,13 +344,17 @@ BondGranBrittle::BondGranBrittle(LAMMPS *lmp) : Bond(lmp)
   youngs = poisson = cohesion = tan_friction = radius_multiplier = damping = NULL;
   stiffness_ratio = NULL;
   bond_radius = HALF_LENGTH;
-  lever_arm = PROPORTIONAL;
+  lever_arm = ESYS;
   bending_factor = 0.5;
+  breaking_step = LOADED;
   dt_safety = 1.0;
   contact_delay = 1;
   dt_critical = NO_BOND_LIMIT;
   check_pending = true;
+  setups = 0;
+  contacts_setup = guard_setup = -1;
   store_changed = false;
+  logging_breaks = false;
   terms_rows = -1;
   terms_build = -1;
   springs_build = -1;
@@ -397,10 +407,16 @@ void BondGranBrittle::settings(int narg, char **arg)
       else if (strcmp(value,"mean_radius") == 0) bond_radius = MEAN_RADIUS;
       else error->all(FLERR,"bond_style gran/brittle: bond_radius must be half_length or mean_radius");
     } else if (strcmp(arg[iarg],"lever_arm") == 0) {
-      if (strcmp(value,"proportional") == 0) lever_arm = PROPORTIONAL;
+      if (strcmp(value,"esys") == 0) lever_arm = ESYS;
+      else if (strcmp(value,"proportional") == 0) lever_arm = PROPORTIONAL;
       else if (strcmp(value,"radius") == 0) lever_arm = OWN_RADIUS;
       else if (strcmp(value,"midpoint") == 0) lever_arm = MIDPOINT;
-      else error->all(FLERR,"bond_style gran/brittle: lever_arm must be proportional, radius or midpoint");
+      else error->all(FLERR,"bond_style gran/brittle: lever_arm must be esys, proportional, "
+                      "radius or midpoint");
+    } else if (strcmp(arg[iarg],"breaking_step") == 0) {
+      if (strcmp(value,"loaded") == 0) breaking_step = LOADED;
+      else if (strcmp(value,"unloaded") == 0) breaking_step = UNLOADED;
+      else error->all(FLERR,"bond_style gran/brittle: breaking_step must be loaded or unloaded");
     } else if (strcmp(arg[iarg],"bending_factor") == 0) {
       bending_factor = force->numeric(FLERR,value);
       if (bending_factor <= 0.0)
@@ -511,6 +527,10 @@ void BondGranBrittle::init_style()
   // the neighbor counts its builds from 0 again in every run (post_run has
   // written the last run's loads back)
   check_pending = true;
+  // breaks are logged while a fix asks for them: its init follows this one
+  logging_breaks = false;
+  break_log.clear();
+  setups++;
   terms_build = springs_build = unjoined_build = -1;
 }
 
@@ -541,17 +561,33 @@ BondGranBrittle::BondSprings BondGranBrittle::springs(int type, int i, int j,
 
 /* ----------------------------------------------------------------------
    distance from i's centre, along the bond to j, to where the bond's shear
-   force acts on i, at centre distance length: with the proportional arm
-   both particles' points coincide at any length, so a rigid rotation of
-   the pair makes no slip and the shear force's torques balance its couple
+   force acts on i, at centre distance length: the esys and proportional
+   arms of both particles add up to the centre distance, so the shear
+   force's torques balance its couple (angular momentum is kept)
 ------------------------------------------------------------------------- */
 
 double BondGranBrittle::lever(int i, int j, double length) const
 {
   const double *radius = atom->radius;
-  if (lever_arm == PROPORTIONAL) return radius[i]*length/(radius[i] + radius[j]);
+  if (lever_arm == ESYS || lever_arm == PROPORTIONAL)
+    return radius[i]*length/(radius[i] + radius[j]);
   if (lever_arm == MIDPOINT) return 0.5*length;
   return radius[i];
+}
+
+/* ----------------------------------------------------------------------
+   arm with which i's spin moves its end of the shear spring: its lever arm,
+   but for ESyS-Particle's convention, which takes both spins with the same
+   arm, half the centre distance ((r_i + r_j)/2 for touching particles, as
+   in ESyS' RotBondedInteraction; L/2 keeps a rigid rotation free of slip
+   at any length).  Where the slip and lever arms differ, the rotational
+   stiffness is not symmetric: see doc/bond_gran.txt
+------------------------------------------------------------------------- */
+
+double BondGranBrittle::slip_lever(int i, int j, double length) const
+{
+  if (lever_arm == ESYS) return 0.5*length;
+  return lever(i,j,length);
 }
 
 /* ----------------------------------------------------------------------
@@ -577,24 +613,29 @@ BondGranBrittle::BondTerms BondGranBrittle::bond_terms(int type, int a, int b,
   terms.tan_friction = tan_friction[type];
   terms.length0 = length0;
 
-  // every lever arm is affine in the centre distance
+  // every arm is affine in the centre distance, a slip arm with the fixed
+  // part of its lever arm
   terms.lever_fixed_a = lever(a,b,0.0);
   terms.lever_fixed_b = lever(b,a,0.0);
   terms.lever_share_a = lever(a,b,1.0) - terms.lever_fixed_a;
   terms.lever_share_b = lever(b,a,1.0) - terms.lever_fixed_b;
+  terms.slip_share_a = slip_lever(a,b,1.0) - terms.lever_fixed_a;
+  terms.slip_share_b = slip_lever(b,a,1.0) - terms.lever_fixed_b;
 
   // each dashpot a fraction of critical damping of its mode of the pair's
-  // relative motion: the stretch moves against the reduced mass; the slip of
-  // the shear-force points also turns both particles, so its inverse mass
-  // adds lever^2/inertia of each; twisting and bending turn the particles
-  // against each other (reduced moment of inertia)
+  // relative motion: the stretch moves against the reduced mass; the slip
+  // also turns both particles, the shear force at the lever arm and the
+  // spin at the slip arm, so its inverse mass adds lever * slip arm /
+  // inertia of each; twisting and bending turn the particles against each
+  // other (reduced moment of inertia)
   const double beta = damping[type];
   const double inertia_a = 0.4*rmass[a]*radius[a]*radius[a];
   const double inertia_b = 0.4*rmass[b]*radius[b]*radius[b];
   const double lever_a = lever(a,b,length0), lever_b = lever(b,a,length0);
+  const double slip_a = slip_lever(a,b,length0), slip_b = slip_lever(b,a,length0);
   const double mass_normal = rmass[a]*rmass[b]/(rmass[a] + rmass[b]);
-  const double mass_slip = 1.0/(1.0/rmass[a] + 1.0/rmass[b] + lever_a*lever_a/inertia_a
-                                + lever_b*lever_b/inertia_b);
+  const double mass_slip = 1.0/(1.0/rmass[a] + 1.0/rmass[b] + lever_a*slip_a/inertia_a
+                                + lever_b*slip_b/inertia_b);
   const double inertia = inertia_a*inertia_b/(inertia_a + inertia_b);
   terms.damp_normal = 2.0*beta*sqrt(mass_normal*k.normal);
   terms.damp_shear = 2.0*beta*sqrt(mass_slip*k.shear);
@@ -684,7 +725,11 @@ int BondGranBrittle::partner_slot(int i, int partner_tag) const
    critical time step of the bond network: for every particle, the square
    root of its mass over the summed normal stiffness of its bonds, and of
    its moment of inertia over the summed rotational stiffness (bending,
-   twisting and the shear spring acting at the lever arm)
+   twisting and the shear spring, whose force turns the particle at its
+   lever arm for a slip made at its slip arm).  The guard then adds the
+   contacts between particles acting at this setup (add_contact_stiffness),
+   and keeps each particle's springs for the wall contacts that follow
+   (check_wall_contact)
 ------------------------------------------------------------------------- */
 
 void BondGranBrittle::check_time_step()
@@ -698,11 +743,7 @@ void BondGranBrittle::check_time_step()
   double **store = neighbor->bondhistlist;
   const int nbondlist = neighbor->nbondlist;
 
-  double *k_translation, *k_rotation;
-  memory->create(k_translation,nall,"bond:k_translation");
-  memory->create(k_rotation,nall,"bond:k_rotation");
-  for (int i = 0; i < nall; i++) k_translation[i] = k_rotation[i] = 0.0;
-
+  std::vector<double> k_translation(nall,0.0), k_rotation(nall,0.0);
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
     const double *hist = store[n];
@@ -716,32 +757,98 @@ void BondGranBrittle::check_time_step()
     for (int e = 0; e < 2; e++) {
       const int i = ends[e];
       if (i >= nlocal) continue;
-      const double arm = lever(i,ends[1-e],length);
+      const double arm = lever(i,ends[1-e],length), slip_arm = slip_lever(i,ends[1-e],length);
       k_translation[i] += k.normal;
-      k_rotation[i] += bending_factor*k.bend + k.twist + k.shear*arm*arm;
+      k_rotation[i] += bending_factor*k.bend + k.twist + k.shear*arm*slip_arm;
     }
   }
 
-  double dt_local = NO_BOND_LIMIT;
+  // the contacts reported at this setup, if any (else those of an earlier one are stale)
+  const bool contacts_now = contacts_setup == setups;
+  guard_translation.assign(nlocal,0.0);
+  guard_rotation.assign(nlocal,0.0);
+  double dt_bonds = NO_BOND_LIMIT, dt_all = NO_BOND_LIMIT;
   for (int i = 0; i < nlocal; i++) {
-    if (k_translation[i] <= 0.0) continue;
     const double inertia = 0.4*rmass[i]*radius[i]*radius[i];
-    dt_local = fmin(dt_local,sqrt(rmass[i]/k_translation[i]));
-    dt_local = fmin(dt_local,sqrt(inertia/k_rotation[i]));
+    if (k_translation[i] > 0.0) {
+      dt_bonds = fmin(dt_bonds,sqrt(rmass[i]/k_translation[i]));
+      dt_bonds = fmin(dt_bonds,sqrt(inertia/k_rotation[i]));
+    }
+    guard_translation[i] = k_translation[i] + (contacts_now ? contact_translation[i] : 0.0);
+    guard_rotation[i] = k_rotation[i] + (contacts_now ? contact_rotation[i] : 0.0);
+    if (guard_translation[i] > 0.0) dt_all = fmin(dt_all,sqrt(rmass[i]/guard_translation[i]));
+    if (guard_rotation[i] > 0.0) dt_all = fmin(dt_all,sqrt(inertia/guard_rotation[i]));
   }
-  memory->destroy(k_translation);
-  memory->destroy(k_rotation);
-  MPI_Allreduce(&dt_local,&dt_critical,1,MPI_DOUBLE,MPI_MIN,world);
+  guard_setup = setups;
+  MPI_Allreduce(&dt_bonds,&dt_critical,1,MPI_DOUBLE,MPI_MIN,world);
+  double dt_contacts = NO_BOND_LIMIT;
+  MPI_Allreduce(&dt_all,&dt_contacts,1,MPI_DOUBLE,MPI_MIN,world);
 
   // a deck sets its time step from this estimate as printed text: a time step
   // of exactly the safe limit may come back larger in its last digits
-  if (update->dt > dt_safety*dt_critical*(1.0 + PRINTED_ROUNDING)) {
-    char msg[512];
+  const double allowed = dt_safety*(1.0 + PRINTED_ROUNDING);
+  char msg[512];
+  if (update->dt > allowed*dt_critical) {
     snprintf(msg,sizeof(msg),"Time step exceeds the safe fraction of the bond network's "
              "critical time step: dt = %g s > dt_safety %g x critical %g s; lower the time step",
              update->dt,dt_safety,dt_critical);
     error->all(FLERR,msg);
   }
+  if (update->dt > allowed*dt_contacts) {
+    snprintf(msg,sizeof(msg),"Time step exceeds the safe fraction of the critical time step "
+             "of the bonds and the contacts acting now: dt = %g s > dt_safety %g x critical "
+             "%g s (the bonds alone: %g s); lower the time step or the contacts' stiffness",
+             update->dt,dt_safety,dt_contacts,dt_critical);
+    error->all(FLERR,msg);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   a contact between particles (pair style gran) acting on local atom i at
+   this run's setup: its springs join the guard's
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::add_contact_stiffness(int i, double k_translation, double k_rotation)
+{
+  if (!update->setupflag || i >= atom->nlocal) return;
+  if (contacts_setup != setups) {
+    contact_translation.assign(atom->nlocal,0.0);
+    contact_rotation.assign(atom->nlocal,0.0);
+    contacts_setup = setups;
+  }
+  contact_translation[i] += k_translation;
+  contact_rotation[i] += k_rotation;
+}
+
+/* ----------------------------------------------------------------------
+   a wall contact of local atom i at this run's setup (wall fixes compute
+   after the bonds): stop if the particle with its bonds, its contacts and
+   this wall spring needs a smaller time step than the safe fraction
+   allows, naming the largest wall spring that would be stable
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::check_wall_contact(int i, double k_translation, double k_rotation) const
+{
+  if (!update->setupflag || i >= atom->nlocal || guard_setup != setups) return;
+  const double mass = atom->rmass[i], radius = atom->radius[i];
+  const double inertia = 0.4*mass*radius*radius;
+  // the largest spring whose critical step is the time step over dt_safety
+  const double limit = dt_safety*(1.0 + PRINTED_ROUNDING)/update->dt;
+  const double translation_room = mass*limit*limit - guard_translation[i];
+  const double rotation_room = inertia*limit*limit - guard_rotation[i];
+  if (k_translation <= translation_room && k_rotation <= rotation_room) return;
+  const double dt_here = fmin(sqrt(mass/(guard_translation[i] + k_translation)),
+                              k_rotation > 0.0 ? sqrt(inertia/(guard_rotation[i] + k_rotation))
+                                               : NO_BOND_LIMIT);
+  char msg[640];
+  snprintf(msg,sizeof(msg),"Time step exceeds the safe fraction of the critical time step of "
+           "a particle on a wall: dt = %g s > dt_safety %g x critical %g s of a particle of "
+           "radius %g m with its bonds and contacts (%g N/m) and the wall's spring %g N/m; "
+           "stable up to a wall spring of %g N/m (and %g N m/rad in rotation, this one %g): "
+           "lower the wall's stiffness or the time step",
+           update->dt,dt_safety,dt_here,radius,guard_translation[i],k_translation,
+           fmax(translation_room,0.0),fmax(rotation_room,0.0),k_rotation);
+  error->one(FLERR,msg);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -818,8 +925,9 @@ void BondGranBrittle::compute(int eflag, int vflag)
    the outcomes of the count bonds from entry first on (in the columns of
    outcomes) reach the atoms, in bond-list order, read member by member (a
    record assembled from them would be read back in other widths than
-   written, which stalls); a bond that breaks instead breaks.  True when one
-   broke.
+   written, which stalls); a bond that breaks breaks after its loads acted
+   (breaking_step loaded: ESyS-Particle tests a bond on the forces it has
+   already applied) or instead (unloaded).  True when one broke.
 ------------------------------------------------------------------------- */
 
 bool BondGranBrittle::apply_outcomes(int first, int count)
@@ -835,6 +943,7 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
   const int *end_a = &ends_a[0], *end_b = &ends_b[0];
   unsigned char *bond_intact = &intact[0];
   const bool tally = evflag;
+  const bool load_breaking = breaking_step == LOADED;
   const size_t rows = BOND_BLOCK, bond_rows = neighbor->nbondlist;
   const double *outcome = &outcomes[0];
   const double *length = &outcome[offsetof(BondOutcome,length)/sizeof(double)*rows];
@@ -849,33 +958,39 @@ bool BondGranBrittle::apply_outcomes(int first, int count)
     const int a = end_a[n], b = end_b[n];
     if (!(length[block_row] > 0.0))
       error->one(FLERR,"Bond gran/brittle: bonded particles at one position");
-    if (breaking[block_row] != 0.0) {
+    const bool breaks_now = breaking[block_row] != 0.0;
+    if (!breaks_now || load_breaking) {
+      double force[3];
+      for (int c = 0; c < 3; c++) force[c] = force_b[c*rows + block_row];
+      if (a < nlocal) {
+        for (int c = 0; c < 3; c++) {
+          f[3*a + c] -= force[c];
+          torque[3*a + c] += torque_a[c*rows + block_row];
+        }
+      }
+      if (b < nlocal) {
+        for (int c = 0; c < 3; c++) {
+          f[3*b + c] += force[c];
+          torque[3*b + c] += torque_b[c*rows + block_row];
+        }
+      }
+      if (tally) {
+        SpringLoads loads;
+        column_get(&spring_loads[0],bond_rows,n,loads);
+        tally_energy_and_virial(a,b,bondlist[n][2],length[block_row],store[n][LENGTH0],loads,
+                                force);
+      }
+    }
+    if (breaks_now) {
+      // one record per break: both processors holding a bond evaluate it
+      // alike, the one owning its lower-tag end logs it
+      if (logging_breaks && a < nlocal) log_break(n,a,b,bondlist[n][2],length[block_row]);
       break_bond(store[n]);
       bond_intact[n] = 0;
       column_put(&spring_loads[0],bond_rows,n,SpringLoads());
       unjoined.push_back(a);
       unjoined.push_back(b);
       broke = true;
-      continue;
-    }
-    double force[3];
-    for (int c = 0; c < 3; c++) force[c] = force_b[c*rows + block_row];
-    if (a < nlocal) {
-      for (int c = 0; c < 3; c++) {
-        f[3*a + c] -= force[c];
-        torque[3*a + c] += torque_a[c*rows + block_row];
-      }
-    }
-    if (b < nlocal) {
-      for (int c = 0; c < 3; c++) {
-        f[3*b + c] += force[c];
-        torque[3*b + c] += torque_b[c*rows + block_row];
-      }
-    }
-    if (tally) {
-      SpringLoads loads;
-      column_get(&spring_loads[0],bond_rows,n,loads);
-      tally_energy_and_virial(a,b,bondlist[n][2],length[block_row],store[n][LENGTH0],loads,force);
     }
   }
   return broke;
@@ -936,6 +1051,51 @@ void BondGranBrittle::break_bond(double *hist) const
   for (int c = SHEAR; c <= BEND+2; c++) hist[c] = 0.0;
   hist[STATE] = BROKEN;
   hist[BROKEN_AT] = (double) update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
+   log the break of entry n (ends a, b, the lower tag first; centre distance
+   length), before its loads are dropped: the springs' loads that the test
+   found too large are this step's, in their columns
+------------------------------------------------------------------------- */
+
+void BondGranBrittle::log_break(int n, int a, int b, int type, double length)
+{
+  BondTerms k;
+  column_get(&terms[0],terms_rows,n,k);
+  SpringLoads loads;
+  column_get(&spring_loads[0],terms_rows,n,loads);
+  double **x = atom->x;
+  BreakRecord record;
+  record.step = (double) update->ntimestep;
+  record.time = update->get_cur_time();
+  record.tag_a = atom->tag[a];
+  record.tag_b = atom->tag[b];
+  for (int c = 0; c < 3; c++) record.midpoint[c] = 0.5*(x[a][c] + x[b][c]);
+  record.radius_a = atom->radius[a];
+  record.radius_b = atom->radius[b];
+  const double stretch = length - k.length0;
+  record.energy = spring_energy(springs(type,a,b,k.length0),stretch,loads,bending_factor);
+  // the criterion's terms in ESyS-Particle's strengths (see breaks):
+  // F_nc = c_b A/tan_phi_b, F_sc = c_b A, M_bc = c_b I/(R tan_phi_b), M_tc = c_b J/R
+  record.tension = k.k_normal*stretch*k.per_area/k.tensile_strength;
+  record.shear = sqrt(MathExtra::dot3(loads.shear,loads.shear))*k.per_area/k.cohesion;
+  record.bending = bending_factor*sqrt(MathExtra::dot3(loads.bend,loads.bend))
+                   *k.radius_per_inertia/k.tensile_strength;
+  record.twisting = fabs(loads.twist)*k.radius_per_polar/k.cohesion;
+  const double terms_of_modes[4] = {record.tension,record.shear,record.bending,record.twisting};
+  int dominant = 0;
+  for (int m = 1; m < 4; m++)
+    if (terms_of_modes[m] > terms_of_modes[dominant]) dominant = m;
+  record.mode = TENSION_BREAK + dominant;
+  const double *values = reinterpret_cast<const double *>(&record);
+  break_log.insert(break_log.end(),values,values + BREAK_RECORD_VALUES);
+}
+
+void BondGranBrittle::take_breaks(std::vector<double> &records)
+{
+  records.insert(records.end(),break_log.begin(),break_log.end());
+  break_log.clear();
 }
 
 /* ----------------------------------------------------------------------
@@ -1067,6 +1227,7 @@ void BondGranBrittle::write_restart(FILE *fp)
   fwrite(&bond_radius,sizeof(int),1,fp);
   fwrite(&lever_arm,sizeof(int),1,fp);
   fwrite(&contact_delay,sizeof(int),1,fp);
+  fwrite(&breaking_step,sizeof(int),1,fp);
 }
 
 void BondGranBrittle::read_restart(FILE *fp)
@@ -1085,7 +1246,8 @@ void BondGranBrittle::read_restart(FILE *fp)
       got += fread(&bond_radius,sizeof(int),1,fp);
       got += fread(&lever_arm,sizeof(int),1,fp);
       got += fread(&contact_delay,sizeof(int),1,fp);
-      if (got != (size_t) (7*n + 6)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
+      got += fread(&breaking_step,sizeof(int),1,fp);
+      if (got != (size_t) (7*n + 7)) error->one(FLERR,"Bond gran/brittle: truncated restart file");
     }
   }
   MPI_Bcast(&format,1,MPI_DOUBLE,0,world);
@@ -1096,6 +1258,7 @@ void BondGranBrittle::read_restart(FILE *fp)
   MPI_Bcast(&bond_radius,1,MPI_INT,0,world);
   MPI_Bcast(&lever_arm,1,MPI_INT,0,world);
   MPI_Bcast(&contact_delay,1,MPI_INT,0,world);
+  MPI_Bcast(&breaking_step,1,MPI_INT,0,world);
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
 

@@ -3,7 +3,8 @@
    Copyright (C) the failcast authors. GNU General Public License v2 or later.
 
    Per-bond history layout shared by atom style bond/gran, bond style
-   gran/brittle and compute bond/broken, and the layout of the granular
+   gran/brittle and compute bond/broken, the record of a break that the
+   bond style logs for fix bond/breaks, and the layout of the granular
    neighbor lists that keeps intactly bonded pairs out of the contact model.
 ------------------------------------------------------------------------- */
 
@@ -38,8 +39,9 @@ const double BROKEN = 2.0;
 
 /* Restart files mark their BONDGRAN sections with a negative number where
    files of the first layout (12 values per bond, written before the store)
-   hold a positive one: the readers tell the two apart and refuse the old. */
-const int RESTART_FORMAT = 3;
+   hold a positive one: the readers tell the two apart and refuse the old.
+   Format 4 adds bond style gran/brittle's breaking_step. */
+const int RESTART_FORMAT = 4;
 
 /* Stop, on every processor, when a restart section's format number (read
    on processor 0 and broadcast) is not this layout's. */
@@ -53,12 +55,32 @@ inline void require_restart_format(Error *error, double format, const char *sect
     error->all(FLERR,msg);
   }
   if (format != -RESTART_FORMAT) {
-    snprintf(msg,sizeof(msg),"Restart file holds %s in an unknown BONDGRAN format",section);
+    snprintf(msg,sizeof(msg),"Restart file holds %s in BONDGRAN format %g, this build reads "
+             "format %d: rerun from the data file",section,-format,RESTART_FORMAT);
     error->all(FLERR,msg);
   }
 }
 
 inline bool is_broken(const double *history) { return history[STATE] == BROKEN; }
+
+/* Which term of the failure criterion dominated a break (in the strengths
+   of ESyS-Particle, see BondGranBrittle's breaks): F_n/F_nc (tension),
+   |F_s|/F_sc (shear), |M_b|/M_bc (bending) or |M_t|/M_tc (twisting). */
+enum BreakMode { TENSION_BREAK = 1, SHEAR_BREAK = 2, BENDING_BREAK = 3, TWISTING_BREAK = 4 };
+
+/* One break as bond style gran/brittle logs it and fix bond/breaks writes
+   it: doubles only, so that records gather across processors as doubles.
+   Quantities in the deck's units. */
+struct BreakRecord {
+  double step, time;            // the step in which the bond broke, and its time
+  double tag_a, tag_b;          // its atoms, the lower tag first
+  double midpoint[3];           // halfway between the centres, at that step
+  double mode;                  // BreakMode
+  double energy;                // elastic energy its four springs held (the bending one as applied)
+  double radius_a, radius_b;    // of atoms tag_a and tag_b
+  double tension, shear, bending, twisting;  // the criterion's terms (BreakMode)
+};
+const int BREAK_RECORD_VALUES = sizeof(BreakRecord)/sizeof(double);
 
 }  // namespace BondGran
 

@@ -14,8 +14,10 @@
    bonds in the paper's engine: a broken pair touches about as stiffly as
    its bond did.  Normal and tangential dashpots follow from the
    coefficient of restitution as in model hooke/stiffness (ESyS damps
-   through a global viscosity instead); friction comes from the tangential
-   model.  For particle pairs only.
+   through a global viscosity instead: restitution 1 leaves them out);
+   friction comes from the tangential model.  For particle pairs only.  At
+   a run's setup every contact hands its springs to the time-step guard of
+   bond style gran/brittle.
 ------------------------------------------------------------------------- */
 
 #ifdef NORMAL_MODEL
@@ -30,6 +32,8 @@ NORMAL_MODEL(HOOKE_CYLINDER,hooke/cylinder,13)
 #include "global_properties.h"
 #include "math_const.h"
 #include "normal_model_base.h"
+#include "bond_gran_brittle.h"
+#include "update.h"
 
 namespace LIGGGHTS {
 namespace ContactModels
@@ -104,6 +108,15 @@ namespace ContactModels
       j_forces.delta_F[0] -= Fn*sidata.en[0];
       j_forces.delta_F[1] -= Fn*sidata.en[1];
       j_forces.delta_F[2] -= Fn*sidata.en[2];
+
+      // the tangential spring turns each particle at its contact radius
+      if (update->setupflag) {
+        BondGranBrittle *guard = dynamic_cast<BondGranBrittle *>(force->bond_match("gran/brittle"));
+        if (guard) {
+          guard->add_contact_stiffness(sidata.i,kn,kt*sidata.cri*sidata.cri);
+          guard->add_contact_stiffness(sidata.j,kn,kt*sidata.crj*sidata.crj);
+        }
+      }
     }
 
     void surfacesClose(SurfacesCloseData & scdata, ForceData &, ForceData &)

@@ -1,6 +1,5 @@
 # Snakemake picks this profile up by itself (its default workflow profile is
 # profiles/default): the main job is `snakemake --cores 2`.
 cores: 2
-printshellcmds: true
 keep-going: false
 rerun-incomplete: true

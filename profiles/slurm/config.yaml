@@ -3,7 +3,7 @@
 # no workflow edits are needed. The defaults fit any node of 2 or more CPUs;
 # the lines marked "change:" are where a larger cluster is used. Any of them
 # can also be given on the command line, e.g.
-#   --set-resources simulate:tasks=16 --set-threads train=16
+#   --set-resources simulate:tasks=16 simulate_with_final_state:tasks=16 --set-threads train=16
 executor: slurm
 jobs: 100              # jobs queued or running at once
 latency-wait: 60       # s a finished job's outputs may take to appear on the shared file system
@@ -26,7 +26,7 @@ default-resources:
   # slurm_account: "myproject"
 
 set-resources:
-  simulate:
+  simulate: &simulate
     # MPI ranks per simulation. change: up to a node's cores (sinfo -o %c), or
     # more across nodes; 2 is the least the plugin takes for an MPI job (one
     # rank: tasks: 1 and mpi: "").
@@ -36,6 +36,7 @@ set-resources:
     # change: the PMIx plugin's name if the site has no plain "pmix" (srun --mpi=list).
     mpi: "srun --mpi=pmix"
     runtime: 120
+  simulate_with_final_state: *simulate   # the runs the sample figures show: the same
 
 set-threads:
   # CPUs of each Random Forest search (the plugin asks Slurm for as many per task).

@@ -34,8 +34,13 @@ EARLIER_STOP = 0.7  # of the peak: where a run is cut to see whether its failure
 
 def across_designs(tables: dict) -> pd.DataFrame:
     """Several designs' tables of one kind, one under the other, with a ``design`` column."""
-    return pd.concat([table.assign(design=design)[["design", *table.columns]]
-                      for design, table in tables.items()], ignore_index=True)
+    return pd.concat(
+        [
+            table.assign(design=design)[["design", *table.columns]]
+            for design, table in tables.items()
+        ],
+        ignore_index=True,
+    )
 
 
 def _mean_std_text(values) -> str:
@@ -43,13 +48,20 @@ def _mean_std_text(values) -> str:
 
 
 def _per_run_r2(rows: pd.DataFrame, predicted, target: str) -> pd.Series:
-    frame = pd.DataFrame({"run": rows["run"].to_numpy(), "actual": rows[target].to_numpy(dtype=float),
-                          "predicted": np.asarray(predicted, dtype=float)})
-    return frame.groupby("run").apply(lambda r: metrics_of(r.actual, r.predicted)["r2"],
-                                      include_groups=False)
+    frame = pd.DataFrame(
+        {
+            "run": rows["run"].to_numpy(),
+            "actual": rows[target].to_numpy(dtype=float),
+            "predicted": np.asarray(predicted, dtype=float),
+        }
+    )
+    return frame.groupby("run").apply(
+        lambda r: metrics_of(r.actual, r.predicted)["r2"], include_groups=False
+    )
 
 
 # ---------------------------------------------------------------- failure definitions
+
 
 def relabelled(df: pd.DataFrame, definition: str) -> pd.DataFrame:
     """``df`` with ``time_to_failure`` under ``definition``; runs that never reach the
@@ -57,8 +69,9 @@ def relabelled(df: pd.DataFrame, definition: str) -> pd.DataFrame:
     column = f"failure_time_{definition}"
     learning.check_columns(df, [column, "time"], "failure-time")
     kept = df[np.isfinite(df[column].to_numpy(dtype=float))]
-    return learning.add_targets(kept.assign(failure_time=kept[column],
-                                            time_to_failure=kept[column] - kept["time"]))
+    return learning.add_targets(
+        kept.assign(failure_time=kept[column], time_to_failure=kept[column] - kept["time"])
+    )
 
 
 def stop_dependence(df: pd.DataFrame, definition: str, stop: float = EARLIER_STOP) -> dict:
@@ -78,23 +91,27 @@ def stop_dependence(df: pd.DataFrame, definition: str, stop: float = EARLIER_STO
         whole = float(run[f"failure_time_{definition}"].iloc[0])
         at_last += bool(np.isclose(whole, run["time"].iloc[-1], rtol=1e-12))
         below = np.flatnonzero(stress[peak:] < stop * stress[peak])
-        cut = run.iloc[:peak + int(below[0]) + 1] if len(below) else run
+        cut = run.iloc[: peak + int(below[0]) + 1] if len(below) else run
         try:
             earlier = failure_time(cut, definition)
         except MacroError:
             earlier = float("nan")
-        if not (np.isfinite(whole) and np.isfinite(earlier) and np.isclose(whole, earlier,
-                                                                            rtol=1e-12)):
+        if not (
+            np.isfinite(whole) and np.isfinite(earlier) and np.isclose(whole, earlier, rtol=1e-12)
+        ):
             moved += 1
             if np.isfinite(whole) and np.isfinite(earlier):
                 shifts.append(abs(whole - earlier) / interval)
-    return {"runs_moved_by_earlier_stop": moved / len(runs),
-            "mean_move_intervals": float(np.mean(shifts)) if shifts else 0.0,
-            "failure_at_last_checkpoint": at_last / len(runs)}
+    return {
+        "runs_moved_by_earlier_stop": moved / len(runs),
+        "mean_move_intervals": float(np.mean(shifts)) if shifts else 0.0,
+        "failure_at_last_checkpoint": at_last / len(runs),
+    }
 
 
-def failure_definitions(training: pd.DataFrame, verification: pd.DataFrame, models,
-                        settings: LearningSettings) -> pd.DataFrame:
+def failure_definitions(
+    training: pd.DataFrame, verification: pd.DataFrame, models, settings: LearningSettings
+) -> pd.DataFrame:
     """Time-to-failure scores under every failure definition and both row choices.
 
     Per definition: test-set R² (mean ± std over the repeated splits, random and
@@ -105,45 +122,71 @@ def failure_definitions(training: pd.DataFrame, verification: pd.DataFrame, mode
     """
     rows = []
     for definition, meaning in FAILURE_DEFINITIONS.items():
-        train_all, verify_all = relabelled(training, definition), relabelled(verification, definition)
+        train_all, verify_all = (
+            relabelled(training, definition),
+            relabelled(verification, definition),
+        )
         stops = stop_dependence(pd.concat([training, verification]), definition)
         for rows_choice in learning.ROWS:
-            row = {"definition": definition, "rows": rows_choice,
-                   "runs_with_event": f"{train_all.run.nunique() + verify_all.run.nunique()} of "
-                                      f"{training.run.nunique() + verification.run.nunique()}"}
+            row = {
+                "definition": definition,
+                "rows": rows_choice,
+                "runs_with_event": f"{train_all.run.nunique() + verify_all.run.nunique()} of "
+                f"{training.run.nunique() + verification.run.nunique()}",
+            }
             train = learning.learning_rows(train_all, TTF, FEATURES, rows_choice)
             for protocol in learning.PROTOCOLS:
                 params = learning.best_params(models, TTF, protocol)
-                scores, _ = learning.repeated_split_scores(train, TTF, protocol, params, FEATURES,
-                                                           settings)
+                scores, _ = learning.repeated_split_scores(
+                    train, TTF, protocol, params, FEATURES, settings
+                )
                 row[f"test R² ({protocol})"] = _mean_std_text(scores.r2)
                 row[f"test_r2_{protocol}_mean"] = float(scores.r2.mean())
-            forest = learning.fitted(learning.best_params(models, TTF, "random"), train, FEATURES,
-                                     TTF, settings.seed, settings.n_jobs)
+            forest = learning.fitted(
+                learning.best_params(models, TTF, "random"),
+                train,
+                FEATURES,
+                TTF,
+                settings.seed,
+                settings.n_jobs,
+            )
             checked = verify_all[learning.until_failure(verify_all)]
             per_run = _per_run_r2(checked, forest.predict(checked[FEATURES]), TTF)
-            row.update({"verification median R² (until failure)": float(per_run.median()),
-                        "verification min R²": float(per_run.min()), **stops,
-                        "meaning": meaning})
+            row.update(
+                {
+                    "verification median R² (until failure)": float(per_run.median()),
+                    "verification min R²": float(per_run.min()),
+                    **stops,
+                    "meaning": meaning,
+                }
+            )
             rows.append(row)
     return pd.DataFrame(rows)
 
 
 def chosen_failure_definition(table: pd.DataFrame) -> str:
-    """The rule the README states: among the definitions that place the main crack
+    """The rule docs/learning.md states: among the definitions that place the main crack
     after the peak, are reached by every run, never move when a run stops earlier
     and never fall on a run's last checkpoint (where the stop rule ended it), the
     one with the highest grouped test-set R² (rows until failure)."""
-    rows = table[(table.rows == "until_failure") & (table.definition != "peak")
-                 & (table.runs_moved_by_earlier_stop == 0.0)
-                 & (table.failure_at_last_checkpoint == 0.0)]
-    rows = rows[rows.runs_with_event.map(lambda text: text.split(" of ")[0] == text.split(" of ")[1])]
+    rows = table[
+        (table.rows == "until_failure")
+        & (table.definition != "peak")
+        & (table.runs_moved_by_earlier_stop == 0.0)
+        & (table.failure_at_last_checkpoint == 0.0)
+    ]
+    rows = rows[
+        rows.runs_with_event.map(lambda text: text.split(" of ")[0] == text.split(" of ")[1])
+    ]
     if not len(rows):
-        raise ValueError("no failure definition is reached by every run and independent of the stop")
+        raise ValueError(
+            "no failure definition is reached by every run and independent of the stop"
+        )
     return str(rows.sort_values("test_r2_grouped_mean", ascending=False).definition.iloc[0])
 
 
 # ---------------------------------------------------------------- feature sets and SHAP
+
 
 def shap_table(explanations: dict) -> pd.DataFrame:
     """Per feature set and target, each feature's mean |SHAP| and rank, with its role
@@ -154,29 +197,50 @@ def shap_table(explanations: dict) -> pd.DataFrame:
         ranks = paper.SHAP_RANKS.get(target, {})
         for rank, (feature, value) in enumerate(importance.items(), start=1):
             name = PAPER_NAME.get(feature, "")
-            rows.append({"features": features, "target": target, "rank": rank,
-                         "feature": feature, "axis": axis_role(feature),
-                         "paper's name (y axial)": name, "mean |SHAP|": float(value),
-                         "paper's rank": ranks.get(name, "")})
+            rows.append(
+                {
+                    "features": features,
+                    "target": target,
+                    "rank": rank,
+                    "feature": feature,
+                    "axis": axis_role(feature),
+                    "paper's name (y axial)": name,
+                    "mean abs SHAP": float(value),  # no pipes: they would split a Markdown cell
+                    "paper's rank": ranks.get(name, ""),
+                }
+            )
     return pd.DataFrame(rows)
 
 
-def feature_set_table(metrics: pd.DataFrame, summary: pd.DataFrame,
-                      shap: pd.DataFrame) -> pd.DataFrame:
+def feature_set_table(
+    metrics: pd.DataFrame, summary: pd.DataFrame, shap: pd.DataFrame
+) -> pd.DataFrame:
     """The feature sets side by side: test-set R² of both protocols, the median
     per-run verification R² until failure, and the three largest SHAP features."""
     rows = []
     for _, m in metrics.iterrows():
-        found = summary[(summary.features == m.features) & (summary.target == m.target)
-                        & (summary.protocol == m.protocol) & (summary.span == "until failure")]
+        found = summary[
+            (summary.features == m.features)
+            & (summary.target == m.target)
+            & (summary.protocol == m.protocol)
+            & (summary.span == "until failure")
+        ]
         ranked = shap[(shap.features == m.features) & (shap.target == m.target)]
-        rows.append({"features": m.features, "target": m.target, "protocol": m.protocol,
-                     "test R²": m["test R2"],
-                     "verification median R² (until failure)": float(found.median_r2.iloc[0])
-                     if len(found) else float("nan"),
-                     "verification min R²": float(found.min_r2.iloc[0]) if len(found) else float("nan"),
-                     "largest SHAP (axis)": ", ".join(f"{r.feature} ({r.axis})"
-                                                      for r in ranked.head(3).itertuples())})
+        rows.append(
+            {
+                "features": m.features,
+                "target": m.target,
+                "protocol": m.protocol,
+                "test R²": m["test R2"],
+                "verification median R² (until failure)": float(found.median_r2.iloc[0])
+                if len(found)
+                else float("nan"),
+                "verification min R²": float(found.min_r2.iloc[0]) if len(found) else float("nan"),
+                "largest SHAP (axis)": ", ".join(
+                    f"{r.feature} ({r.axis})" for r in ranked.head(3).itertuples()
+                ),
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -187,8 +251,10 @@ TRANSFER_VARIANTS = {
     "pooled + rock descriptors": [*FEATURES, *ROCK_DESCRIPTORS],
     "per rock": FEATURES,
 }
-TARGET_KINDS = {"absolute": list(TARGETS),
-                "dimensionless": ["stress_over_ucs", "time_over_failure_time"]}
+TARGET_KINDS = {
+    "absolute": list(TARGETS),
+    "dimensionless": ["stress_over_ucs", "time_over_failure_time"],
+}
 ABSOLUTE_OF = {"stress_over_ucs": "axial_stress", "time_over_failure_time": TTF}
 
 
@@ -204,17 +270,28 @@ def absolute(target: str, predicted, rows: pd.DataFrame) -> np.ndarray:
     return predicted
 
 
-def held_out_predictions(variant: str, df: pd.DataFrame, target: str, params: dict, splits: list,
-                         settings: LearningSettings) -> list:
+def held_out_predictions(
+    variant: str,
+    df: pd.DataFrame,
+    target: str,
+    params: dict,
+    splits: list,
+    settings: LearningSettings,
+) -> list:
     """For each (fit, predict) position pair into ``df``, the predictions of the
     ``predict`` rows by the variant's forest(s) fitted on the ``fit`` rows; per
     rock, each rock's rows by a forest of that rock's ``fit`` rows alone."""
     rocks = df["rock"].astype(str).to_numpy()
     pairs, owners = [], []  # one forest per pair; its split's index
     for index, (fit, predict) in enumerate(splits):
-        parts = [(fit, predict)] if variant != "per rock" else [
-            (fit[rocks[fit] == rock], predict[rocks[predict] == rock])
-            for rock in sorted(set(rocks[predict]))]
+        parts = (
+            [(fit, predict)]
+            if variant != "per rock"
+            else [
+                (fit[rocks[fit] == rock], predict[rocks[predict] == rock])
+                for rock in sorted(set(rocks[predict]))
+            ]
+        )
         for own_fit, own_predict in parts:
             if not len(own_fit):
                 raise ValueError(f"per-rock forest: no training row of {rocks[own_predict[0]]}")
@@ -222,8 +299,11 @@ def held_out_predictions(variant: str, df: pd.DataFrame, target: str, params: di
             owners.append(index)
     # the splits' predict rows may overlap: each split fills its own copy
     predicted = [np.full(len(df), np.nan) for _ in splits]
-    for index, (_, part), values in zip(owners, pairs, learning.split_predictions(
-            df, target, params, TRANSFER_VARIANTS[variant], pairs, settings)):
+    for index, (_, part), values in zip(
+        owners,
+        pairs,
+        learning.split_predictions(df, target, params, TRANSFER_VARIANTS[variant], pairs, settings),
+    ):
         predicted[index][part] = values
     return [whole[predict] for whole, (_, predict) in zip(predicted, splits)]
 
@@ -233,12 +313,15 @@ def leave_one_rock_out(df: pd.DataFrame) -> list[tuple[str, np.ndarray, np.ndarr
     rocks = df["rock"].astype(str).to_numpy()
     if len(set(rocks)) < 2:
         raise ValueError("leaving one rock out needs at least two rocks")
-    return [(rock, np.flatnonzero(rocks != rock), np.flatnonzero(rocks == rock))
-            for rock in sorted(set(rocks))]
+    return [
+        (rock, np.flatnonzero(rocks != rock), np.flatnonzero(rocks == rock))
+        for rock in sorted(set(rocks))
+    ]
 
 
-def transfer(training: pd.DataFrame, verification: pd.DataFrame, models,
-             settings: LearningSettings) -> pd.DataFrame:
+def transfer(
+    training: pd.DataFrame, verification: pd.DataFrame, models, settings: LearningSettings
+) -> pd.DataFrame:
     """Test-set, leave-one-rock-out and verification R² of each transfer variant and
     target, dimensionless targets also in absolute units.  Every forest takes the
     best parameters of the grouped search of the absolute target's ``paper`` model."""
@@ -247,8 +330,12 @@ def transfer(training: pd.DataFrame, verification: pd.DataFrame, models,
         for target in targets:
             absolute_target = ABSOLUTE_OF.get(target, target)
             params = learning.best_params(models, absolute_target, "grouped")
-            train = learning.learning_rows(learning.add_targets(training), target,
-                                           [*FEATURES, *ROCK_DESCRIPTORS], settings.rows)
+            train = learning.learning_rows(
+                learning.add_targets(training),
+                target,
+                [*FEATURES, *ROCK_DESCRIPTORS],
+                settings.rows,
+            )
             train = learning.add_targets(train, [absolute_target])
             checked = learning.add_targets(verification)
             checked = checked[learning.until_failure(checked)].reset_index(drop=True)
@@ -258,31 +345,49 @@ def transfer(training: pd.DataFrame, verification: pd.DataFrame, models,
             for variant in TRANSFER_VARIANTS:
                 row = {"targets": kind, "target": target, "variant": variant}
                 for protocol in learning.PROTOCOLS:
-                    splits = [learning.holdout_split(train, protocol, settings,
-                                                     seed=settings.seed + repeat)
-                              for repeat in range(settings.repeats)]
-                    predicted = held_out_predictions(variant, train, target, params, splits,
-                                                     settings)
-                    scores = [metrics_of(train[target].iloc[test], values)["r2"]
-                              for (_, test), values in zip(splits, predicted)]
+                    splits = [
+                        learning.holdout_split(
+                            train, protocol, settings, seed=settings.seed + repeat
+                        )
+                        for repeat in range(settings.repeats)
+                    ]
+                    predicted = held_out_predictions(
+                        variant, train, target, params, splits, settings
+                    )
+                    scores = [
+                        metrics_of(train[target].iloc[test], values)["r2"]
+                        for (_, test), values in zip(splits, predicted)
+                    ]
                     row[f"test R² ({protocol})"] = _mean_std_text(scores)
                 if variant != "per rock":
                     held_out = leave_one_rock_out(train)
-                    predicted = held_out_predictions(variant, train, target, params,
-                                                     [(fit, test) for _, fit, test in held_out],
-                                                     settings)
-                    r2 = {rock: metrics_of(train[target].iloc[test], values)["r2"]
-                          for (rock, _, test), values in zip(held_out, predicted)}
+                    predicted = held_out_predictions(
+                        variant,
+                        train,
+                        target,
+                        params,
+                        [(fit, test) for _, fit, test in held_out],
+                        settings,
+                    )
+                    r2 = {
+                        rock: metrics_of(train[target].iloc[test], values)["r2"]
+                        for (rock, _, test), values in zip(held_out, predicted)
+                    }
                     row["leave one rock out R² (mean)"] = float(np.mean(list(r2.values())))
                     row["leave one rock out R² per rock"] = ", ".join(
-                        f"{rock} {value:.2f}" for rock, value in r2.items())
-                predicted, = held_out_predictions(variant, both, target, params, [onto_checked],
-                                                  settings)
+                        f"{rock} {value:.2f}" for rock, value in r2.items()
+                    )
+                (predicted,) = held_out_predictions(
+                    variant, both, target, params, [onto_checked], settings
+                )
                 row["verification median R² (until failure)"] = float(
-                    _per_run_r2(checked, predicted, target).median())
+                    _per_run_r2(checked, predicted, target).median()
+                )
                 if kind == "dimensionless":
-                    row[f"verification median R² of {absolute_target}"] = float(_per_run_r2(
-                        checked, absolute(target, predicted, checked), absolute_target).median())
+                    row[f"verification median R² of {absolute_target}"] = float(
+                        _per_run_r2(
+                            checked, absolute(target, predicted, checked), absolute_target
+                        ).median()
+                    )
                 rows.append(row)
     return pd.DataFrame(rows)
-

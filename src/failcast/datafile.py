@@ -1,6 +1,7 @@
 """LIGGGHTS data files of bonded spheres (atom_style hybrid granular bond/gran).
 
-Atom lines are ``id type x y z diameter density molecule``; bonds are listed
+Atom lines are ``id type x y z diameter density molecule``, every particle of
+type 1 (further declared types are walls' materials); bonds are listed
 once each in a ``Bonds`` section (read_data stores them on both atoms under
 ``newton off``).  Files are written atomically.
 """
@@ -24,19 +25,30 @@ class BondedSpheres:
     box: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
 
 
-def write_data_file(path: Path, spheres: BondedSpheres, title: str = "bonded spheres") -> None:
+def write_data_file(
+    path: Path, spheres: BondedSpheres, title: str = "bonded spheres", atom_types: int = 1
+) -> None:
+    """Write ``spheres`` as a data file declaring ``atom_types`` atom types (every
+    property per type then needs that many values)."""
     positions = np.asarray(spheres.positions, dtype=float)
     bonds = np.asarray(spheres.bonds, dtype=int).reshape(-1, 2)
-    lines = [f"LIGGGHTS data file: {title}, {len(positions)} particles, {len(bonds)} bonds "
-             "(failcast)", "",
-             f"{len(positions)} atoms", f"{len(bonds)} bonds", "1 atom types", "1 bond types", ""]
+    lines = [
+        f"LIGGGHTS data file: {title}, {len(positions)} particles, {len(bonds)} bonds (failcast)",
+        "",
+        f"{len(positions)} atoms",
+        f"{len(bonds)} bonds",
+        f"{atom_types} atom types",
+        "1 bond types",
+        "",
+    ]
     for (lo, hi), axis in zip(spheres.box, "xyz"):
         lines.append(f"{lo:.17g} {hi:.17g} {axis}lo {axis}hi")
     lines += ["", "Atoms", ""]
     for index, (position, radius) in enumerate(zip(positions, spheres.radii), start=1):
         x, y, z = position
-        lines.append(f"{index} 1 {x:.17g} {y:.17g} {z:.17g} {2 * radius:.17g} "
-                     f"{spheres.density:.17g} 1")
+        lines.append(
+            f"{index} 1 {x:.17g} {y:.17g} {z:.17g} {2 * radius:.17g} {spheres.density:.17g} 1"
+        )
     if len(bonds):  # LIGGGHTS rejects an empty Bonds section
         lines += ["", "Bonds", ""]
         lines += [f"{n} 1 {i + 1} {j + 1}" for n, (i, j) in enumerate(bonds, start=1)]
@@ -66,10 +78,12 @@ def read_data_file(path: Path) -> BondedSpheres:
         else:
             current.append(words)
     box = tuple((float(w[0]), float(w[1])) for w in header if len(w) == 4 and w[2].endswith("lo"))
-    atoms = np.array(sorted((w[:8] for w in sections["Atoms"]), key=lambda w: int(w[0])),
-                     dtype=float)
-    bonds = np.array([[int(w[2]) - 1, int(w[3]) - 1] for w in sections.get("Bonds", [])],
-                     dtype=int).reshape(-1, 2)
+    atoms = np.array(
+        sorted((w[:8] for w in sections["Atoms"]), key=lambda w: int(w[0])), dtype=float
+    )
+    bonds = np.array(
+        [[int(w[2]) - 1, int(w[3]) - 1] for w in sections.get("Bonds", [])], dtype=int
+    ).reshape(-1, 2)
     # write_data recomputes density from mass and volume: equal up to rounding
     density = float(np.median(atoms[:, 6]))
     if np.abs(atoms[:, 6] - density).max() > 1e-9 * density:

@@ -14,6 +14,7 @@ from failcast import REPO_ROOT
 from failcast.atomic import write_text
 
 TEMPLATE_DIR = REPO_ROOT / "liggghts_templates"
+COMPRESSION_DECK = TEMPLATE_DIR / "compression.in"  # the study's one deck
 PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
 
 
@@ -44,8 +45,12 @@ def _format(value: object) -> str:
 
 def write_platen_stl(path: Path, half_width: float, height: float, name: str) -> None:
     """A square platen of side ``2*half_width`` at ``z = height`` (two triangles)."""
-    corners = [(-half_width, -half_width), (half_width, -half_width),
-               (half_width, half_width), (-half_width, half_width)]
+    corners = [
+        (-half_width, -half_width),
+        (half_width, -half_width),
+        (half_width, half_width),
+        (-half_width, half_width),
+    ]
     triangles = [(0, 1, 2), (0, 2, 3)]
     lines = [f"solid {name}"]
     for triangle in triangles:

@@ -35,8 +35,7 @@ import time
 MILLIMETRE = 1e-3  # m: GenGeo's length unit here
 
 
-def pack(radius, height, r_min, r_max, seed, insert_fails, max_iterations, tolerance,
-         old_seeding):
+def pack(radius, height, r_min, r_max, seed, insert_fails, max_iterations, tolerance, old_seeding):
     """Centres (m), radii (m) and wall time (s) of one GenGeo packing of the cylinder."""
     import gengeo
 
@@ -46,35 +45,59 @@ def pack(radius, height, r_min, r_max, seed, insert_fails, max_iterations, toler
     saved_stdout = os.dup(1)
     os.dup2(2, 1)
     try:
-        return _pack_quietly(gengeo, radius, height, r_min, r_max, insert_fails, max_iterations,
-                             tolerance, old_seeding)
+        return _pack_quietly(
+            gengeo,
+            radius,
+            height,
+            r_min,
+            r_max,
+            insert_fails,
+            max_iterations,
+            tolerance,
+            old_seeding,
+        )
     finally:
         os.dup2(saved_stdout, 1)
         os.close(saved_stdout)
 
 
-def _pack_quietly(gengeo, radius, height, r_min, r_max, insert_fails, max_iterations, tolerance,
-                  old_seeding):
+def _pack_quietly(
+    gengeo, radius, height, r_min, r_max, insert_fails, max_iterations, tolerance, old_seeding
+):
     scale = 1.0 / MILLIMETRE
     radius, height, r_min, r_max = (value * scale for value in (radius, height, r_min, r_max))
-    volume = gengeo.CylinderVol(origin=gengeo.Vector3(0.0, 0.0, 0.0),
-                                axis=gengeo.Vector3(0.0, 0.0, 1.0), length=height, radius=radius)
+    volume = gengeo.CylinderVol(
+        origin=gengeo.Vector3(0.0, 0.0, 0.0),
+        axis=gengeo.Vector3(0.0, 0.0, 1.0),
+        length=height,
+        radius=radius,
+    )
     # the neighbour table looks one cell around a point, so cells must exceed
     # a largest sphere's diameter; a margin of cells keeps the cylinder inside
     cell = 2.5 * r_max
-    table = gengeo.MNTable3D(minPoint=gengeo.Vector3(-radius - cell, -radius - cell, -cell),
-                             maxPoint=gengeo.Vector3(radius + cell, radius + cell, height + cell),
-                             gridSize=cell, numGroups=1)
-    packer = gengeo.InsertGenerator3D(minRadius=r_min, maxRadius=r_max, insertFails=insert_fails,
-                                      maxIterations=max_iterations, tolerance=tolerance,
-                                      seed=False)
+    table = gengeo.MNTable3D(
+        minPoint=gengeo.Vector3(-radius - cell, -radius - cell, -cell),
+        maxPoint=gengeo.Vector3(radius + cell, radius + cell, height + cell),
+        gridSize=cell,
+        numGroups=1,
+    )
+    packer = gengeo.InsertGenerator3D(
+        minRadius=r_min,
+        maxRadius=r_max,
+        insertFails=insert_fails,
+        maxIterations=max_iterations,
+        tolerance=tolerance,
+        seed=False,
+    )
     packer.setOldSeeding(old_seeding)
     start = time.perf_counter()
     packer.generatePacking(volume=volume, ntable=table, groupID=0)
     seconds = time.perf_counter() - start
     spheres = table.getSphereListFromGroup(0)
-    centres = [[c.X() * MILLIMETRE, c.Y() * MILLIMETRE, c.Z() * MILLIMETRE]
-               for c in (sphere.Centre() for sphere in spheres)]
+    centres = [
+        [c.X() * MILLIMETRE, c.Y() * MILLIMETRE, c.Z() * MILLIMETRE]
+        for c in (sphere.Centre() for sphere in spheres)
+    ]
     radii = [sphere.Radius() * MILLIMETRE for sphere in spheres]
     return centres, radii, seconds
 
@@ -86,29 +109,65 @@ def main(argv=None):
     parser.add_argument("--r-min", type=float, required=True, help="smallest sphere radius (m)")
     parser.add_argument("--r-max", type=float, required=True, help="largest sphere radius (m)")
     parser.add_argument("--seed", type=int, required=True, help="seed of the C library's rand()")
-    parser.add_argument("--insert-fails", type=int, required=True,
-                        help="failed insertions in a row that end the packing")
-    parser.add_argument("--max-iterations", type=int, required=True,
-                        help="iterations of the sphere fit's simplex solver")
-    parser.add_argument("--tolerance", type=float, required=True,
-                        help="the fit's precision and allowed overlap (mm)")
-    parser.add_argument("--old-seeding", action="store_true",
-                        help="GenGeo's older lattice seeding (seed radii over the whole range, "
-                             "unjittered); without it, the newer one")
+    parser.add_argument(
+        "--insert-fails",
+        type=int,
+        required=True,
+        help="failed insertions in a row that end the packing",
+    )
+    parser.add_argument(
+        "--max-iterations",
+        type=int,
+        required=True,
+        help="iterations of the sphere fit's simplex solver",
+    )
+    parser.add_argument(
+        "--tolerance",
+        type=float,
+        required=True,
+        help="the fit's precision and allowed overlap (mm)",
+    )
+    parser.add_argument(
+        "--old-seeding",
+        action="store_true",
+        help="GenGeo's older lattice seeding (seed radii over the whole range, "
+        "unjittered); without it, the newer one",
+    )
     parser.add_argument("--out", required=True, help="JSON file to write")
     args = parser.parse_args(argv)
     if args.seed < 0:
         parser.error(f"--seed must be >= 0, got {args.seed}")
-    centres, radii, seconds = pack(args.radius, args.height, args.r_min, args.r_max, args.seed,
-                                   args.insert_fails, args.max_iterations, args.tolerance,
-                                   args.old_seeding)
-    settings = {"insert_fails": args.insert_fails, "max_iterations": args.max_iterations,
-                "tolerance_mm": args.tolerance, "seed": args.seed,
-                "old_seeding": args.old_seeding, "length_unit_m": MILLIMETRE}
-    record = {"settings": settings, "seconds": seconds,
-              "cylinder": {"radius": args.radius, "height": args.height,
-                           "r_min": args.r_min, "r_max": args.r_max},
-              "positions": centres, "radii": radii}
+    centres, radii, seconds = pack(
+        args.radius,
+        args.height,
+        args.r_min,
+        args.r_max,
+        args.seed,
+        args.insert_fails,
+        args.max_iterations,
+        args.tolerance,
+        args.old_seeding,
+    )
+    settings = {
+        "insert_fails": args.insert_fails,
+        "max_iterations": args.max_iterations,
+        "tolerance_mm": args.tolerance,
+        "seed": args.seed,
+        "old_seeding": args.old_seeding,
+        "length_unit_m": MILLIMETRE,
+    }
+    record = {
+        "settings": settings,
+        "seconds": seconds,
+        "cylinder": {
+            "radius": args.radius,
+            "height": args.height,
+            "r_min": args.r_min,
+            "r_max": args.r_max,
+        },
+        "positions": centres,
+        "radii": radii,
+    }
     scratch = args.out + ".partial"
     with open(scratch, "w") as handle:
         json.dump(record, handle)

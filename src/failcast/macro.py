@@ -45,8 +45,9 @@ class StoppedBeforeFailure(MacroError):
     """The run ended at the step cap, before its stress fell below the stop level."""
 
 
-def check_stop(checkpoints: pd.DataFrame, reason: str, stop_fraction: float,
-               max_steps: int) -> None:
+def check_stop(
+    checkpoints: pd.DataFrame, reason: str, stop_fraction: float, max_steps: int
+) -> None:
     """Refuse a run that stopped for another reason than failure.
 
     A run cut off at the step cap has no failure time of its own: the
@@ -62,7 +63,8 @@ def check_stop(checkpoints: pd.DataFrame, reason: str, stop_fraction: float,
         f"{int(checkpoints.step.iloc[-1])}) with its stress still at {reached:.1%} of its peak, "
         f"above the stop level (loading.stop_fraction = {stop_fraction} x peak): it had not "
         "failed, so it defines no failure time; raise loading.max_steps (a slower platen "
-        "needs more steps)")
+        "needs more steps)"
+    )
 
 
 @dataclass(frozen=True)
@@ -80,12 +82,14 @@ class MacroProperties:
 
 
 def _linear_part(checkpoints: pd.DataFrame, peak_index: int, ucs: float) -> pd.DataFrame:
-    before_peak = checkpoints.iloc[:peak_index + 1]
+    before_peak = checkpoints.iloc[: peak_index + 1]
     low, high = LINEAR_WINDOW
     window = before_peak[(before_peak.stress >= low * ucs) & (before_peak.stress <= high * ucs)]
     if len(window) < 3:
-        raise MacroError(f"only {len(window)} checkpoints between {low:.0%} and {high:.0%} of "
-                         "the peak: lower the checkpoint interval or the loading rate")
+        raise MacroError(
+            f"only {len(window)} checkpoints between {low:.0%} and {high:.0%} of "
+            "the peak: lower the checkpoint interval or the loading rate"
+        )
     return window
 
 
@@ -94,15 +98,15 @@ def _linear_part(checkpoints: pd.DataFrame, peak_index: int, ucs: float) -> pd.D
 # where the definition interpolates it.
 FAILURE_DEFINITIONS = {
     "most_breaks": "the checkpoint, at or after the peak, closing the interval with the most "
-                   "bonds broken (fragile: a burst split between two intervals, or one after "
-                   "the stop, moves it by an interval)",
+    "bonds broken (fragile: a burst split between two intervals, or one after "
+    "the stop, moves it by an interval)",
     "peak": "the checkpoint of the peak stress (the UCS)",
     "largest_drop": "the middle of the interval, at or after the peak, with the largest "
-                    "stress drop",
+    "stress drop",
     "stress_below_90": "the first time after the peak that the stress falls below 90 % of it, "
-                       "interpolated linearly between checkpoints",
+    "interpolated linearly between checkpoints",
     "stress_below_80": "the first time after the peak that the stress falls below 80 % of it, "
-                       "interpolated linearly between checkpoints",
+    "interpolated linearly between checkpoints",
 }
 DEFAULT_FAILURE = default("learning", "failure")  # the config schema's, chosen with the table
 
@@ -116,8 +120,9 @@ def failure_time(checkpoints: pd.DataFrame, definition: str = DEFAULT_FAILURE) -
         The run never reaches the event (a stress level not crossed before the stop).
     """
     if definition not in FAILURE_DEFINITIONS:
-        raise ValueError(f"unknown failure definition {definition!r}; choose one of "
-                         f"{list(FAILURE_DEFINITIONS)}")
+        raise ValueError(
+            f"unknown failure definition {definition!r}; choose one of {list(FAILURE_DEFINITIONS)}"
+        )
     stress = checkpoints.stress.to_numpy(dtype=float)
     time = checkpoints.time.to_numpy(dtype=float)
     peak = int(np.argmax(stress))
@@ -134,8 +139,10 @@ def failure_time(checkpoints: pd.DataFrame, definition: str = DEFAULT_FAILURE) -
     level = int(definition.rsplit("_", 1)[1]) / 100 * stress[peak]
     below = np.flatnonzero(stress[peak:] < level)
     if not len(below):
-        raise MacroError(f"the stress never fell below {definition.rsplit('_', 1)[1]} % of its "
-                         "peak before the run stopped: lower the stop fraction")
+        raise MacroError(
+            f"the stress never fell below {definition.rsplit('_', 1)[1]} % of its "
+            "peak before the run stopped: lower the stop fraction"
+        )
     after = peak + int(below[0])
     share = (stress[after - 1] - level) / (stress[after - 1] - stress[after])
     return float(time[after - 1] + share * (time[after] - time[after - 1]))
@@ -147,13 +154,27 @@ def failure_index(checkpoints: pd.DataFrame, definition: str = DEFAULT_FAILURE) 
     return int(np.searchsorted(time, failure_time(checkpoints, definition) * (1 - 1e-12)))
 
 
+def elastic_modulus(checkpoints: pd.DataFrame, strain: str = "strain") -> float:
+    """Young's modulus (Pa) from the axial strain column ``strain`` (``mid_strain``: the
+    middle half of the sample, away from the platens): the stress's slope against it
+    over the linear part of the curve, the window ``macro_properties`` fits E in."""
+    stress = checkpoints.stress.to_numpy()
+    peak = int(np.argmax(stress))
+    window = _linear_part(checkpoints, peak, float(stress[peak]))
+    return float(np.polyfit(window[strain], window.stress, 1)[0])
+
+
 def macro_properties(checkpoints: pd.DataFrame) -> MacroProperties:
     if len(checkpoints) < 5:
-        raise MacroError(f"{len(checkpoints)} checkpoints are too few to define a stress-strain curve")
+        raise MacroError(
+            f"{len(checkpoints)} checkpoints are too few to define a stress-strain curve"
+        )
     stress = checkpoints.stress.to_numpy()
     peak = int(np.argmax(stress))
     if peak == len(stress) - 1 or stress[-1] >= stress[peak]:
-        raise MacroError("the stress never dropped after its maximum: the run stopped before failure")
+        raise MacroError(
+            "the stress never dropped after its maximum: the run stopped before failure"
+        )
     ucs = float(stress[peak])
     window = _linear_part(checkpoints, peak, ucs)
     youngs = np.polyfit(window.strain, window.stress, 1)[0]
@@ -161,10 +182,14 @@ def macro_properties(checkpoints: pd.DataFrame) -> MacroProperties:
     poisson = np.polyfit(window.strain, window.lateral_strain, 1)[0]
     failure = failure_index(checkpoints)
     return MacroProperties(
-        youngs_modulus=float(youngs), ucs=ucs, poisson_ratio=float(poisson),
+        youngs_modulus=float(youngs),
+        ucs=ucs,
+        poisson_ratio=float(poisson),
         critical_strain=float(checkpoints.strain.iloc[peak]),
         failure_time=failure_time(checkpoints),
-        failure_step=int(checkpoints.step.iloc[failure]), peak_step=int(checkpoints.step.iloc[peak]))
+        failure_step=int(checkpoints.step.iloc[failure]),
+        peak_step=int(checkpoints.step.iloc[peak]),
+    )
 
 
 def with_time_to_failure(checkpoints: pd.DataFrame, failure_time: float) -> pd.DataFrame:

@@ -25,8 +25,9 @@ def _unreadable(path: Path | str, what: str, error: Exception) -> OutputError:
         reason = "it is a directory"  # --forcerun removes it
     else:
         reason = f"{type(error).__name__}: {error}"
-    return OutputError(f"{path} is not a readable {what} ({reason}); make it again with "
-                       f"`{redo_command(path)}`")
+    return OutputError(
+        f"{path} is not a readable {what} ({reason}); make it again with `{redo_command(path)}`"
+    )
 
 
 def read_parquet(path: Path | str):
@@ -45,3 +46,13 @@ def read_json(path: Path | str):
         return json.loads(Path(path).read_text())
     except (OSError, ValueError) as error:  # JSONDecodeError and UnicodeDecodeError too
         raise _unreadable(path, "JSON file", error) from None
+
+
+def log_written(paths) -> None:
+    """A line per file a job wrote, with its size, on standard error (a rule's log):
+    every log then says what its job did, even where the job prints nothing else."""
+    import sys
+
+    for path in paths:
+        size = Path(path).stat().st_size
+        print(f"wrote {path} ({size / 1e3:.1f} kB)", file=sys.stderr, flush=True)

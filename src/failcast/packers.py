@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from failcast.engine.builder import EngineError, install_debian_packages
+from failcast.apt import AptError, install_debian_packages
 from failcast.packing import Packing, pack_cylinder
 from failcast.parameters import PACKERS, GenGeoSettings
 
@@ -38,8 +38,14 @@ class PackerError(RuntimeError):
 
 def gengeo_arguments(settings: GenGeoSettings) -> list[str]:
     """The GenGeo script's command-line flags for ``settings``."""
-    flags = ["--insert-fails", str(settings.insert_fails), "--max-iterations",
-             str(settings.max_iterations), "--tolerance", repr(settings.tolerance_mm)]
+    flags = [
+        "--insert-fails",
+        str(settings.insert_fails),
+        "--max-iterations",
+        str(settings.max_iterations),
+        "--tolerance",
+        repr(settings.tolerance_mm),
+    ]
     return flags + (["--old-seeding"] if settings.old_seeding else [])
 
 
@@ -58,15 +64,22 @@ def ensure_gengeo() -> None:
         return
     try:
         install_debian_packages([GENGEO_PACKAGE], GENGEO_INSTALL_LOG, present=gengeo_importable)
-    except EngineError as error:
-        raise PackerError(f"packer 'gengeo' needs Debian's {GENGEO_PACKAGE} under "
-                          f"{SYSTEM_PYTHON}: {error}") from None
+    except AptError as error:
+        raise PackerError(
+            f"packer 'gengeo' needs Debian's {GENGEO_PACKAGE} under {SYSTEM_PYTHON}: {error}"
+        ) from None
     if not gengeo_importable():
         raise PackerError(f"{GENGEO_PACKAGE} is installed but {SYSTEM_PYTHON} cannot import gengeo")
 
 
-def pack_with_gengeo(cylinder_radius: float, height: float, r_min: float, r_max: float,
-                     seed: int, settings: GenGeoSettings = GenGeoSettings()) -> Packing:
+def pack_with_gengeo(
+    cylinder_radius: float,
+    height: float,
+    r_min: float,
+    r_max: float,
+    seed: int,
+    settings: GenGeoSettings = GenGeoSettings(),
+) -> Packing:
     """Pack the cylinder 0 <= z <= height with GenGeo (SI units; radii in [r_min, r_max]).
 
     The result depends only on the arguments (and GenGeo's build).
@@ -78,24 +91,50 @@ def pack_with_gengeo(cylinder_radius: float, height: float, r_min: float, r_max:
     ensure_gengeo()
     with tempfile.TemporaryDirectory(prefix="failcast-gengeo-") as scratch:
         out = Path(scratch) / "packing.json"
-        command = [str(SYSTEM_PYTHON), str(GENGEO_SCRIPT), "--radius", repr(cylinder_radius),
-                   "--height", repr(height), "--r-min", repr(r_min), "--r-max", repr(r_max),
-                   "--seed", str(seed), *gengeo_arguments(settings), "--out", str(out)]
+        command = [
+            str(SYSTEM_PYTHON),
+            str(GENGEO_SCRIPT),
+            "--radius",
+            repr(cylinder_radius),
+            "--height",
+            repr(height),
+            "--r-min",
+            repr(r_min),
+            "--r-max",
+            repr(r_max),
+            "--seed",
+            str(seed),
+            *gengeo_arguments(settings),
+            "--out",
+            str(out),
+        ]
         result = subprocess.run(command, capture_output=True, text=True)
         if result.returncode != 0 or not out.exists():
-            raise PackerError(f"GenGeo packing failed ({result.returncode}): {' '.join(command)}\n"
-                              f"{result.stderr[-2000:]}")
+            raise PackerError(
+                f"GenGeo packing failed ({result.returncode}): {' '.join(command)}\n"
+                f"{result.stderr[-2000:]}"
+            )
         record = json.loads(out.read_text())
     positions = np.array(record["positions"], dtype=float).reshape(-1, 3)
     if not len(positions):
-        raise PackerError(f"GenGeo packed no sphere into a cylinder of radius {cylinder_radius} m "
-                          f"and height {height} m with radii {r_min}-{r_max} m")
-    return Packing(positions, np.array(record["radii"], dtype=float), float(cylinder_radius),
-                   float(height))
+        raise PackerError(
+            f"GenGeo packed no sphere into a cylinder of radius {cylinder_radius} m "
+            f"and height {height} m with radii {r_min}-{r_max} m"
+        )
+    return Packing(
+        positions, np.array(record["radii"], dtype=float), float(cylinder_radius), float(height)
+    )
 
 
-def pack(packer: str, cylinder_radius: float, height: float, r_min: float, r_max: float,
-         seed: int, gengeo: GenGeoSettings = GenGeoSettings()) -> Packing:
+def pack(
+    packer: str,
+    cylinder_radius: float,
+    height: float,
+    r_min: float,
+    r_max: float,
+    seed: int,
+    gengeo: GenGeoSettings = GenGeoSettings(),
+) -> Packing:
     """Pack the cylinder with the named packer (one of ``PACKERS``), in SI units.
 
     ``gengeo`` is used by the GenGeo packer only.

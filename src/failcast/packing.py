@@ -16,13 +16,10 @@ pores.  Packing ends after ``max_failed_tries`` rejected trials in a row.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 from scipy.spatial import cKDTree
-
-from failcast.datafile import BondedSpheres, write_data_file
 
 SPHERE, CYLINDER_WALL, BASE, TOP = range(4)
 # Fits are exact to round-off, so anything beyond this is a real overlap.
@@ -33,10 +30,6 @@ NEWTON_ITERATIONS = 40
 # are almost always among them.
 NEIGHBOURS_FOR_FIT = 12
 NEIGHBOURS_FOR_OVERLAP = 16
-
-
-BOX_RADII = 3.0  # data-file box half width, in cylinder radii
-BOX_HEIGHT_MARGIN = 0.5  # box extends this fraction of the height below and above
 
 
 @dataclass(frozen=True)
@@ -65,7 +58,7 @@ class _Objects(NamedTuple):
         return _Objects(self.kinds[selection], self.centres[selection], self.radii[selection])
 
 
-def _require_positive(name: str, value: float) -> None:
+def require_positive(name: str, value: float) -> None:
     if not value > 0:
         raise ValueError(f"{name} must be positive, got {value!r}")
 
@@ -105,8 +98,9 @@ def _polish(starts, radii, objects: _Objects, cylinder_radius, height, max_step)
     converged = np.zeros(count, dtype=bool)
     active = np.arange(count)
     for _ in range(NEWTON_ITERATIONS):
-        clearance, gradient = _clearances(centres[active], objects.take(active),
-                                          cylinder_radius, height)
+        clearance, gradient = _clearances(
+            centres[active], objects.take(active), cylinder_radius, height
+        )
         residual = clearance - radii[active, None]
         done = np.max(np.abs(residual), axis=1) <= 1e-13 * cylinder_radius
         converged[active[done]] = True
@@ -158,12 +152,19 @@ def _fit_with_flat_wall(points, objects: _Objects, fixed_radius, cylinder_radius
     offsets[kinds == TOP] = -height
 
     # Rows of A (x, y, z, r) = b: planes n.x - r = offset, spheres relative to the reference.
-    sphere_rows = np.concatenate([
-        2 * (objects.centres - reference_centre[:, None, :]),
-        2 * (objects.radii - reference_radius[:, None])[..., None],
-    ], axis=2)
-    sphere_rhs = (np.sum(objects.centres**2, axis=2) - np.sum(reference_centre**2, axis=1)[:, None]
-                  - objects.radii**2 + reference_radius[:, None] ** 2)
+    sphere_rows = np.concatenate(
+        [
+            2 * (objects.centres - reference_centre[:, None, :]),
+            2 * (objects.radii - reference_radius[:, None])[..., None],
+        ],
+        axis=2,
+    )
+    sphere_rhs = (
+        np.sum(objects.centres**2, axis=2)
+        - np.sum(reference_centre**2, axis=1)[:, None]
+        - objects.radii**2
+        + reference_radius[:, None] ** 2
+    )
     plane_rows = np.concatenate([normals, -np.ones(kinds.shape + (1,))], axis=2)
     matrix = np.where(is_sphere[..., None], sphere_rows, plane_rows)
     rhs = np.where(is_sphere, sphere_rhs, offsets)
@@ -183,8 +184,13 @@ def _fit_with_flat_wall(points, objects: _Objects, fixed_radius, cylinder_radius
     gram[~well_posed] = np.eye(n_rows)
     particular = (matrix.transpose(0, 2, 1) @ np.linalg.solve(gram, rhs[..., None]))[..., 0]
     # The line's direction spans the null space: signed minors of the matrix.
-    direction = np.stack([(-1) ** column * np.linalg.det(np.delete(matrix, column, axis=2))
-                          for column in range(n_rows + 1)], axis=1)
+    direction = np.stack(
+        [
+            (-1) ** column * np.linalg.det(np.delete(matrix, column, axis=2))
+            for column in range(n_rows + 1)
+        ],
+        axis=1,
+    )
     direction /= np.maximum(np.linalg.norm(direction, axis=1), 1e-300)[:, None]
 
     if fixed_radius is None:
@@ -251,16 +257,21 @@ class _Packer:
         k = min(NEIGHBOURS_FOR_FIT, len(self.radii))
         _, neighbours = self.tree.query(points, k=k)
         neighbours = neighbours.reshape(count, k)
-        sphere_clearance = (np.linalg.norm(points[:, None, :] - self.centres[neighbours], axis=-1)
-                            - self.radii[neighbours])
-        wall_clearance = np.column_stack([
-            self.cylinder_radius - np.hypot(points[:, 0], points[:, 1]),
-            points[:, 2],
-            self.height - points[:, 2],
-        ])
+        sphere_clearance = (
+            np.linalg.norm(points[:, None, :] - self.centres[neighbours], axis=-1)
+            - self.radii[neighbours]
+        )
+        wall_clearance = np.column_stack(
+            [
+                self.cylinder_radius - np.hypot(points[:, 0], points[:, 1]),
+                points[:, 2],
+                self.height - points[:, 2],
+            ]
+        )
         clearance = np.concatenate([sphere_clearance, wall_clearance], axis=1)
-        kinds = np.concatenate([np.full((count, k), SPHERE),
-                                np.tile([CYLINDER_WALL, BASE, TOP], (count, 1))], axis=1)
+        kinds = np.concatenate(
+            [np.full((count, k), SPHERE), np.tile([CYLINDER_WALL, BASE, TOP], (count, 1))], axis=1
+        )
         indices = np.concatenate([neighbours, np.zeros((count, 3), dtype=int)], axis=1)
         order = np.argsort(clearance, axis=1, kind="stable")[:, :4]
         kinds = np.take_along_axis(kinds, order, axis=1)
@@ -271,23 +282,27 @@ class _Packer:
     def fits_without_overlap(self, centres, radii):
         """Mask of candidate spheres inside the cylinder and clear of every placed sphere."""
         tolerance = CONTAINMENT_TOLERANCE
-        inside = ((np.hypot(centres[:, 0], centres[:, 1]) + radii
-                   <= self.cylinder_radius * (1 + tolerance))
-                  & (centres[:, 2] - radii >= -tolerance * self.height)
-                  & (centres[:, 2] + radii <= self.height * (1 + tolerance)))
+        inside = (
+            (
+                np.hypot(centres[:, 0], centres[:, 1]) + radii
+                <= self.cylinder_radius * (1 + tolerance)
+            )
+            & (centres[:, 2] - radii >= -tolerance * self.height)
+            & (centres[:, 2] + radii <= self.height * (1 + tolerance))
+        )
         k = min(NEIGHBOURS_FOR_OVERLAP, len(self.radii))
         distances, neighbours = self.tree.query(centres, k=k)
         distances, neighbours = distances.reshape(-1, k), neighbours.reshape(-1, k)
-        overlap = (self.radii[neighbours] + radii[:, None] - distances)
+        overlap = self.radii[neighbours] + radii[:, None] - distances
         allowed = OVERLAP_TOLERANCE * np.minimum(self.radii[neighbours], radii[:, None])
         clear = inside & np.all(overlap <= allowed, axis=1)
         # A sphere beyond the k nearest centres can still overlap if it is big enough.
         unsure = np.flatnonzero(clear & (distances[:, -1] < radii + self.r_max))
         for candidate in unsure:
-            others = self.tree.query_ball_point(centres[candidate],
-                                                radii[candidate] + self.r_max)
-            clear[candidate] = _clear_of(centres[candidate], radii[candidate],
-                                         self.centres[others], self.radii[others])
+            others = self.tree.query_ball_point(centres[candidate], radii[candidate] + self.r_max)
+            clear[candidate] = _clear_of(
+                centres[candidate], radii[candidate], self.centres[others], self.radii[others]
+            )
         return clear
 
     def fit(self, points, objects: _Objects, fixed_radius=None):
@@ -297,7 +312,8 @@ class _Packer:
         # The flat wall shifts radii a little, so polish everything near the range.
         near_range = found & (radii >= self.r_min * (1 - 1e-3)) & (radii <= self.r_max * (1 + 1e-3))
         centres[near_range], radii[near_range], found[near_range] = _polish(
-            centres[near_range], radii[near_range], objects.take(near_range), *geometry, self.r_max)
+            centres[near_range], radii[near_range], objects.take(near_range), *geometry, self.r_max
+        )
         too_big = found & (radii > self.r_max)
         found &= near_range & (radii >= self.r_min) & (radii <= self.r_max)
         return centres, radii, found, too_big
@@ -310,14 +326,19 @@ class _Packer:
         # A gap too big for one r_max sphere gets an r_max sphere touching three objects.
         if too_big.any():
             centres[too_big], radii[too_big], found[too_big], _ = self.fit(
-                points[too_big], objects.take((too_big, slice(0, 3))), self.r_max)
+                points[too_big], objects.take((too_big, slice(0, 3))), self.r_max
+            )
         # Open space, where no such sphere exists either, grows by spheres of random
         # radius pushed against the nearest sphere (never a bare wall, so every
         # particle gets bonded), which also spreads the sizes.
         lonely = too_big & ~found
         nearest_sphere = np.argmax(objects.kinds[lonely] == SPHERE, axis=1)[:, None]
-        clearance, gradient = _clearances(points[lonely], objects.take(lonely).take(
-            (np.arange(lonely.sum())[:, None], nearest_sphere)), self.cylinder_radius, self.height)
+        clearance, gradient = _clearances(
+            points[lonely],
+            objects.take(lonely).take((np.arange(lonely.sum())[:, None], nearest_sphere)),
+            self.cylinder_radius,
+            self.height,
+        )
         radii[lonely] = self.rng.uniform(self.r_min, self.r_max, lonely.sum())
         centres[lonely] = points[lonely] - (clearance - radii[lonely, None]) * gradient[:, 0]
         found[lonely] = True
@@ -338,9 +359,17 @@ def _clear_of(centre, radius, other_centres, other_radii) -> bool:
     return bool(np.all(gaps >= -OVERLAP_TOLERANCE * np.minimum(other_radii, radius)))
 
 
-def pack_cylinder(cylinder_radius: float, height: float, r_min: float, r_max: float, seed: int, *,
-                  max_failed_tries: int = 2000, seed_spheres: int = 4,
-                  batch_size: int = 256) -> Packing:
+def pack_cylinder(
+    cylinder_radius: float,
+    height: float,
+    r_min: float,
+    r_max: float,
+    seed: int,
+    *,
+    max_failed_tries: int = 2000,
+    seed_spheres: int = 4,
+    batch_size: int = 256,
+) -> Packing:
     """Pack spheres densely into the cylinder 0 <= z <= height, x^2 + y^2 <= radius^2.
 
     Parameters
@@ -364,17 +393,30 @@ def pack_cylinder(cylinder_radius: float, height: float, r_min: float, r_max: fl
         Centres (m, shape (N, 3)) and radii (m, shape (N,)) of the spheres,
         which overlap nothing beyond round-off and lie inside the cylinder.
     """
-    for name, value in [("cylinder_radius", cylinder_radius), ("height", height),
-                        ("r_min", r_min), ("r_max", r_max), ("max_failed_tries", max_failed_tries),
-                        ("seed_spheres", seed_spheres), ("batch_size", batch_size)]:
-        _require_positive(name, value)
+    for name, value in [
+        ("cylinder_radius", cylinder_radius),
+        ("height", height),
+        ("r_min", r_min),
+        ("r_max", r_max),
+        ("max_failed_tries", max_failed_tries),
+        ("seed_spheres", seed_spheres),
+        ("batch_size", batch_size),
+    ]:
+        require_positive(name, value)
     if r_min > r_max:
         raise ValueError(f"radius range inverted: r_min {r_min!r} > r_max {r_max!r}")
     if r_max > cylinder_radius or 2 * r_max > height:
-        raise ValueError(f"r_max {r_max!r} too large for a cylinder of radius "
-                         f"{cylinder_radius!r} and height {height!r}")
-    packer = _Packer(float(cylinder_radius), float(height), float(r_min), float(r_max),
-                     np.random.default_rng(seed))
+        raise ValueError(
+            f"r_max {r_max!r} too large for a cylinder of radius "
+            f"{cylinder_radius!r} and height {height!r}"
+        )
+    packer = _Packer(
+        float(cylinder_radius),
+        float(height),
+        float(r_min),
+        float(r_max),
+        np.random.default_rng(seed),
+    )
     packer.seed(seed_spheres, max_attempts=100 * seed_spheres)
     failed_in_a_row = 0
     while failed_in_a_row < max_failed_tries:
@@ -385,55 +427,3 @@ def pack_cylinder(cylinder_radius: float, height: float, r_min: float, r_max: fl
         else:
             failed_in_a_row += batch_size
     return Packing(packer.centres, packer.radii, float(cylinder_radius), float(height))
-
-
-def _pairs_within(packing: Packing, surface_gap: float) -> tuple[np.ndarray, np.ndarray]:
-    """Candidate pairs (i < j) whose surfaces may be closer than ``surface_gap``, and their gaps."""
-    reach = 2 * packing.radii.max() + surface_gap
-    pairs = cKDTree(packing.positions).query_pairs(reach, output_type="ndarray").reshape(-1, 2)
-    first, second = pairs[:, 0], pairs[:, 1]
-    gaps = (np.linalg.norm(packing.positions[first] - packing.positions[second], axis=1)
-            - packing.radii[first] - packing.radii[second])
-    return pairs, gaps
-
-
-def max_overlap(packing: Packing) -> float:
-    """Largest overlap of two spheres relative to the smaller radius (0 when none touch)."""
-    pairs, gaps = _pairs_within(packing, 0.0)
-    if not len(pairs):
-        return 0.0
-    smaller = np.minimum(packing.radii[pairs[:, 0]], packing.radii[pairs[:, 1]])
-    return float(max(0.0, np.max(-gaps / smaller)))
-
-
-def find_bonds(packing: Packing, gap_tolerance: float) -> np.ndarray:
-    """Pairs (i < j, sorted) whose surface gap is at most ``gap_tolerance * min(r_i, r_j)``."""
-    if not gap_tolerance >= 0:
-        raise ValueError(f"gap_tolerance must be non-negative, got {gap_tolerance!r}")
-    # Twice the reach the criterion needs, so round-off cannot drop a pair at the limit.
-    pairs, gaps = _pairs_within(packing, 2 * gap_tolerance * packing.radii.max())
-    smaller = np.minimum(packing.radii[pairs[:, 0]], packing.radii[pairs[:, 1]])
-    bonds = pairs[gaps <= gap_tolerance * smaller].astype(int)
-    return bonds[np.lexsort((bonds[:, 1], bonds[:, 0]))]
-
-
-def coordination_number(n_particles: int, bonds: np.ndarray) -> float:
-    """Mean number of bonds per particle."""
-    _require_positive("n_particles", n_particles)
-    return 2 * len(bonds) / n_particles
-
-
-def write_liggghts_data(path: Path | str, packing: Packing, bonds: np.ndarray,
-                        density: float) -> None:
-    """Write the bonded packing as a LIGGGHTS data file, atomically.
-
-    The box reaches three cylinder radii from the axis and half the height
-    above and below the sample: room for the platens and for fragments thrown
-    off at failure (a particle leaving the box is lost).
-    """
-    _require_positive("density", density)
-    half_width = BOX_RADII * packing.cylinder_radius
-    box = ((-half_width, half_width), (-half_width, half_width),
-           (-BOX_HEIGHT_MARGIN * packing.height, (1 + BOX_HEIGHT_MARGIN) * packing.height))
-    spheres = BondedSpheres(packing.positions, packing.radii, density, bonds, box)
-    write_data_file(Path(path), spheres, title="bonded cylinder")

@@ -8,11 +8,26 @@ TEST_METRICS = {
 
 # Section 3.5: R² of the verification runs, by test name
 VERIFICATION_R2 = {
-    "axial_stress": {"test11": 0.9913, "test21": 0.9389, "test31": 0.8299, "test41": 0.9444,
-                     "test12": 0.946, "test22": 0.893, "test32": 0.7518, "test42": 0.9444},
-    "time_to_failure_ms": {"test11": 0.9362, "test21": 0.9852, "test31": 0.4235,
-                           "test41": 0.8981, "test12": 0.3674, "test22": 0.7611,
-                           "test32": -1.08, "test42": 0.8981},
+    "axial_stress": {
+        "test11": 0.9913,
+        "test21": 0.9389,
+        "test31": 0.8299,
+        "test41": 0.9444,
+        "test12": 0.946,
+        "test22": 0.893,
+        "test32": 0.7518,
+        "test42": 0.9444,
+    },
+    "time_to_failure_ms": {
+        "test11": 0.9362,
+        "test21": 0.9852,
+        "test31": 0.4235,
+        "test41": 0.8981,
+        "test12": 0.3674,
+        "test22": 0.7611,
+        "test32": -1.08,
+        "test42": 0.8981,
+    },
 }
 
 # Section 3.4 (Fig. 11): the ranks of mean |SHAP| the text names, in the paper's

@@ -20,6 +20,28 @@ CONTACT_MODELS = {"linear": "hooke/cylinder", "hertz": "hertz"}
 # what packs a sample: the project's packer (failcast.packing) or GenGeo's
 PACKERS = ("failcast", "gengeo")
 
+# the engine's conventions a run chooses among (Loading): the first of each is
+# ESyS-Particle's, the study's default
+PLATEN_SPRINGS = ("radius", "uniform")
+LEVER_ARMS = ("esys", "proportional", "radius", "midpoint")
+BREAKING_STEPS = ("loaded", "unloaded")
+
+# the study's loading before its physics became ESyS-Particle's (issue 27):
+# each key a switch that validation.switch_table turns to ESyS's one at a time
+FORMER_STUDY = {
+    "platen_spring": "uniform",
+    "platen_friction": 0.6,
+    "lever_arm": "proportional",
+    "breaking_step": "unloaded",
+    "restitution": 0.5,
+    "bond_damping": 0.05,
+}
+
+# the largest time step, as a fraction of the engine's critical estimate, at which
+# runs stayed stable (docs/performance.md, "Stability": E and UCS held to 1.4, and
+# the runs blew up at 2); the config refuses a larger one whatever dt_safety allows
+STABLE_DT_FRACTION = 1.4
+
 
 def _gengeo_default(key: str):
     return default("sample.gengeo", key)
@@ -105,6 +127,16 @@ class MicroParameters:
         """The parameters that describe the rock (damping is a numerical setting)."""
         return {k: v for k, v in asdict(self).items() if k != "damping"}
 
+    def describe(self) -> str:
+        """The rock's parameters in a line, the moduli in GPa and MPa, for a log."""
+        shown = {"E_b": ("GPa", 1e-9), "c_b": ("MPa", 1e-6)}
+        return ", ".join(
+            f"{name} {value * shown[name][1]:.4g} {shown[name][0]}"
+            if name in shown
+            else f"{name} {value:.4g}"
+            for name, value in self.rock_parameters().items()
+        )
+
 
 def _loading_default(key: str):
     return default("loading", key)
@@ -112,7 +144,8 @@ def _loading_default(key: str):
 
 @dataclass(frozen=True)
 class Loading:
-    """How the sample is compressed and recorded (the config's ``loading`` keys)."""
+    """How the sample is compressed and recorded (the config's ``loading`` keys,
+    less ``bond_damping``, which ``MicroParameters.damping`` carries)."""
 
     platen_speed: float = _loading_default("platen_speed")
     ramp_steps: int = _loading_default("ramp_steps")
@@ -129,29 +162,63 @@ class Loading:
     friction: float = _loading_default("friction")
     contact_model: str = _loading_default("contact_model")
     platen_stiffness: float = _loading_default("platen_stiffness")
+    platen_spring: str = _loading_default("platen_spring")
+    platen_friction: float = _loading_default("platen_friction")
+    lever_arm: str = _loading_default("lever_arm")
+    breaking_step: str = _loading_default("breaking_step")
     restitution: float = _loading_default("restitution")
+    viscosity: float = _loading_default("viscosity")  # 1/s, translation and rotation
     bending_factor: float = _loading_default("bending_factor")
+    dump_every: int = _loading_default("dump_every")  # particle frames (failcast.dumps); 0: none
     particle_dumps: bool = False  # final.data (particles, intact bonds) for the sample views
+    break_catalogue: bool = True  # the engine's breaks.parquet (off: the benchmark's baseline)
 
     def __post_init__(self):
         if not 0 < self.dt_fraction:
             raise ValueError(f"loading dt_fraction must be > 0, got {self.dt_fraction}")
-        for name in ("platen_speed", "checkpoint_every", "max_steps", "ramp_steps", "contact_delay"):
+        for name in (
+            "platen_speed",
+            "checkpoint_every",
+            "max_steps",
+            "ramp_steps",
+            "contact_delay",
+        ):
             if getattr(self, name) <= 0:
                 raise ValueError(f"loading {name} must be > 0, got {getattr(self, name)}")
+        if self.dump_every < 0:
+            raise ValueError(
+                f"loading dump_every must be >= 0 (0: no frames), got {self.dump_every}"
+            )
         if self.sort_every < 0:
-            raise ValueError(f"loading sort_every must be >= 0 (0: never sort), got {self.sort_every}")
-        if self.contact_model not in CONTACT_MODELS:
-            raise ValueError(f"loading contact_model must be one of {sorted(CONTACT_MODELS)}, "
-                             f"got {self.contact_model!r}")
+            raise ValueError(
+                f"loading sort_every must be >= 0 (0: never sort), got {self.sort_every}"
+            )
+        for name, allowed in (
+            ("contact_model", tuple(CONTACT_MODELS)),
+            ("platen_spring", PLATEN_SPRINGS),
+            ("lever_arm", LEVER_ARMS),
+            ("breaking_step", BREAKING_STEPS),
+        ):
+            if getattr(self, name) not in allowed:
+                raise ValueError(
+                    f"loading {name} must be one of {', '.join(allowed)}, "
+                    f"got {getattr(self, name)!r}"
+                )
+        for name in ("platen_friction", "viscosity"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"loading {name} must be >= 0, got {getattr(self, name)}")
 
 
 def sample_of(geometry: dict, sample_settings: dict, seed: int | None = None) -> Sample:
     """A rock's sample from its ``geometry`` and the config's ``sample`` section;
     ``seed`` replaces the section's packing seed."""
-    return Sample(**geometry, seed=sample_settings["seed"] if seed is None else seed,
-                  gap_tolerance=sample_settings["gap_tolerance"], packer=sample_settings["packer"],
-                  gengeo=GenGeoSettings(**sample_settings["gengeo"]))
+    return Sample(
+        **geometry,
+        seed=sample_settings["seed"] if seed is None else seed,
+        gap_tolerance=sample_settings["gap_tolerance"],
+        packer=sample_settings["packer"],
+        gengeo=GenGeoSettings(**sample_settings["gengeo"]),
+    )
 
 
 def micro_of(micro: dict, loading_settings: dict) -> MicroParameters:
@@ -165,10 +232,18 @@ def loading_of(loading_settings: dict, **overrides) -> Loading:
     return Loading(**{**settings, **overrides})
 
 
-def run_parameters(geometry: dict, sample_settings: dict, loading_settings: dict, micro: dict,
-                   seed: int | None = None, **loading_overrides
-                   ) -> tuple[Sample, MicroParameters, Loading]:
+def run_parameters(
+    geometry: dict,
+    sample_settings: dict,
+    loading_settings: dict,
+    micro: dict,
+    seed: int | None = None,
+    **loading_overrides,
+) -> tuple[Sample, MicroParameters, Loading]:
     """Everything one run takes, from a rock's geometry and micro-parameters and the
     config's ``sample`` and ``loading`` sections."""
-    return (sample_of(geometry, sample_settings, seed), micro_of(micro, loading_settings),
-            loading_of(loading_settings, **loading_overrides))
+    return (
+        sample_of(geometry, sample_settings, seed),
+        micro_of(micro, loading_settings),
+        loading_of(loading_settings, **loading_overrides),
+    )

@@ -10,7 +10,11 @@ runs the engine and leaves in the run folder
   broken bonds, time to failure);
 - ``macro.json``: E, UCS, Poisson's ratio, critical strain, failure time, and
   what the run was (particles, bonds, time step, wall time, parameters, why
-  it stopped).
+  it stopped);
+- ``breaks.parquet``: the engine's catalogue of bond breaks, one row per
+  broken bond (``failcast.catalogue``), written just before the two;
+- ``dumps/particles.<step>.gz``: particle frames every ``loading.dump_every``
+  steps, if asked for (``failcast.dumps``).
 
 Both are written atomically and last, so a folder holding them holds a
 finished run.  ``stop.json`` records why every run stopped, a refused one
@@ -21,8 +25,6 @@ with the message of its refusal.
 from __future__ import annotations
 
 import json
-import math
-import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -31,10 +33,11 @@ from typing import TextIO
 import numpy as np
 import pandas as pd
 
-from failcast import engine, packers, packing
+from failcast import bonding, catalogue, dumps, engine, packers, packing
 from failcast.atomic import write_parquet, write_text
+from failcast.compression_deck import BREAKS_FILE, render_compression_deck, write_deck_sample
 from failcast.datafile import read_data_file
-from failcast.deck import render, write_platen_stl
+from failcast.digests import run_digests
 from failcast.macro import (
     ERROR,
     MacroError,
@@ -42,10 +45,28 @@ from failcast.macro import (
     macro_properties,
     with_time_to_failure,
 )
-from failcast.parameters import CONTACT_MODELS, Loading, MicroParameters, Sample
+from failcast.parameters import (
+    STABLE_DT_FRACTION,
+    Loading,
+    MicroParameters,
+    Sample,
+)
 from failcast.progress import CheckpointProgress
 from failcast.quantities import CHECKPOINT_COLUMNS
-from failcast.sanity import UnphysicalRun, check_run
+from failcast.run_folder import locked
+from failcast.sanity import UnphysicalRun, check_run, check_sample
+
+# what a run leaves in its folder that a rerun must not take for its own; the
+# engine's log goes too (``engine.run_deck``)
+EARLIER_RUN_FILES = (
+    "macro.json",
+    "checkpoints.parquet",
+    "breaks.parquet",
+    "stop.json",
+    "checkpoints.txt",
+    BREAKS_FILE,
+    "final.data",
+)
 
 
 @dataclass(frozen=True)
@@ -55,110 +76,96 @@ class RunResult:
     summary: dict
 
 
-def pack_sample(sample: Sample, data_file: Path) -> None:
-    """Pack (with the sample's packer) and bond the cylinder; write it as a LIGGGHTS data file."""
-    packed = packers.pack(sample.packer, sample.radius, sample.height, sample.r_min, sample.r_max,
-                          sample.seed, sample.gengeo)
-    bonds = packing.find_bonds(packed, sample.gap_tolerance)
-    packing.write_liggghts_data(data_file, packed, bonds, sample.density)
+def pack_sample(sample: Sample, data_file: Path, progress: TextIO | None = None) -> None:
+    """Pack (with the sample's packer) and bond the cylinder; write it as a LIGGGHTS
+    data file, saying what it does on ``progress`` if given."""
+    started = time.perf_counter()
+    if progress is not None:
+        print(
+            f"packing a cylinder of radius {sample.radius * 1e3:g} mm and height "
+            f"{sample.height * 1e3:g} mm, radii {sample.r_min * 1e3:g}-{sample.r_max * 1e3:g} mm, "
+            f"with the {sample.packer} packer, seed {sample.seed}",
+            file=progress,
+            flush=True,
+        )
+    packed = packers.pack(
+        sample.packer,
+        sample.radius,
+        sample.height,
+        sample.r_min,
+        sample.r_max,
+        sample.seed,
+        sample.gengeo,
+    )
+    bonds = bonding.find_bonds(packed, sample.gap_tolerance)
+    bonding.write_liggghts_data(data_file, packed, bonds, sample.density)
+    if progress is not None:
+        stats = sample_statistics(Path(data_file), sample)
+        print(
+            f"wrote {data_file} in {time.perf_counter() - started:.1f} s: "
+            f"{stats['particles']} particles, {stats['bonds']} bonds, solid fraction "
+            f"{stats['solid_fraction']:.3f}, coordination number {stats['coordination_number']:.2f}",
+            file=progress,
+            flush=True,
+        )
+
+
+def packed_cylinder(data_file: Path, sample: Sample) -> tuple[packing.Packing, np.ndarray]:
+    """A packed sample's data file as the packing of ``sample``'s cylinder, and its bonds."""
+    spheres = read_data_file(data_file)
+    cylinder = packing.Packing(spheres.positions, spheres.radii, sample.radius, sample.height)
+    return cylinder, spheres.bonds
 
 
 def sample_statistics(data_file: Path, sample: Sample) -> dict:
     """Particles, bonds, solid fraction and coordination of a packed sample's data file."""
-    spheres = read_data_file(data_file)
-    particles, bonds = len(spheres.radii), spheres.bonds
-    cylinder = packing.Packing(spheres.positions, spheres.radii, sample.radius, sample.height)
+    cylinder, bonds = packed_cylinder(data_file, sample)
+    particles = len(cylinder.radii)
     degree = np.bincount(bonds.ravel(), minlength=particles)
     return {
-        "particles": particles, "bonds": int(len(bonds)),
+        "particles": particles,
+        "bonds": int(len(bonds)),
         "solid_fraction": cylinder.solid_fraction(),
-        "coordination_number": packing.coordination_number(particles, bonds),
+        "coordination_number": bonding.coordination_number(particles, bonds),
         "max_bonds_per_particle": int(degree.max()),
     }
-
-
-def platen_spring(sample: Sample, micro: MicroParameters, loading: Loading) -> float:
-    """Normal spring of a particle's contact with a platen (N/m): an r_max bond's
-    normal stiffness, pi/2 E_b r_max, times ``loading.platen_stiffness``."""
-    return loading.platen_stiffness * math.pi / 2 * micro.E_b * sample.r_max
-
-
-def render_compression_deck(folder: Path, sample: Sample, stats: dict, micro: MicroParameters,
-                            loading: Loading) -> Path:
-    folder = Path(folder)
-    half_width = 1.5 * sample.radius
-    write_platen_stl(folder / "top.stl", half_width, sample.height, "top")
-    write_platen_stl(folder / "bottom.stl", half_width, 0.0, "bottom")
-    skin = loading.skin_fraction * sample.r_min
-    platen_kn = platen_spring(sample, micro, loading)
-    longest_bond = 2 * sample.r_max * (1 + sample.gap_tolerance)
-    parameters = {
-        "bonds_per_atom": stats["max_bonds_per_particle"],
-        "comm_cutoff": longest_bond + skin,
-        "data_file": "sample.data",
-        "skin": skin,
-        "contact_model": CONTACT_MODELS[loading.contact_model],
-        "contact_E": micro.E_b, "contact_nu": micro.nu_b,
-        "restitution": loading.restitution, "friction": loading.friction,
-        "bending_factor": loading.bending_factor, "dt_safety": loading.dt_safety,
-        # a keyword at the engine's default is left out: a deck that needs no
-        # keyword also runs on a build without it (the engine benchmark's baselines)
-        "bond_options": "" if loading.contact_delay == 1 else f"contact_delay {loading.contact_delay}",
-        "bond_coeff_options": ("" if micro.stiffness_ratio == micro.isotropic_stiffness_ratio
-                               else f"stiffness_ratio {micro.stiffness_ratio!r}"),
-        "platen_kn": platen_kn, "platen_kt": platen_kn / (2 * (1 + micro.nu_b)),
-        "E_b": micro.E_b, "nu_b": micro.nu_b, "c_b": micro.c_b, "tan_phi_b": micro.tan_phi_b,
-        "radius_multiplier": micro.radius_multiplier, "bond_damping": micro.damping,
-        "top_stl": "top.stl", "bottom_stl": "bottom.stl",
-        "height": sample.height, "cross_section": sample.cross_section,
-        "checkpoint_every": loading.checkpoint_every, "dt_fraction": loading.dt_fraction,
-        **window_sampling(loading.checkpoint_every, loading.window_samples),
-        "platen_speed": loading.platen_speed, "ramp_steps": loading.ramp_steps,
-        "checkpoint_file": "checkpoints.txt",
-        "final_state": _final_state_commands(loading.particle_dumps),
-        "stop_fraction": loading.stop_fraction, "min_stop_strain": loading.min_stop_strain,
-        "max_steps": loading.max_steps, "sort_every": loading.sort_every,
-    }
-    deck = folder / "in.compression"
-    write_text(deck, render("compression.in", parameters))
-    return deck
-
-
-def window_sampling(checkpoint_every: int, samples: int) -> dict:
-    """Every how many steps, and how often, the window statistics sample a checkpoint
-    interval: ``samples`` times when that divides the interval, else every step."""
-    every = checkpoint_every // samples if checkpoint_every % samples == 0 else 1
-    return {"window_every": every, "window_samples": checkpoint_every // every}
-
-
-def _final_state_commands(wanted: bool) -> str:
-    """After failure: a data file of the particles and the bonds still intact
-    (broken bonds have type 0, which write_data leaves out)."""
-    return "write_data final.data" if wanted else "# no final-state data file"
 
 
 def read_checkpoints(path: Path, columns: list[str] = CHECKPOINT_COLUMNS) -> pd.DataFrame:
     """A checkpoint table as an engine printed it, refused unless its columns are ``columns``."""
     if not path.exists():
-        raise engine.EngineError(f"the engine wrote no checkpoint file {path}; see the log beside it")
+        raise engine.EngineError(
+            f"the engine wrote no checkpoint file {path}; see the log beside it"
+        )
     table = pd.read_csv(path, sep=r"\s+")
     if list(table.columns) != columns:
         raise engine.EngineError(f"{path}: unexpected columns {list(table.columns)}")
     return table
 
 
-def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loading: Loading,
-                    *, sample_file: Path | None = None, ranks: int = 1,
-                    launcher: str = "mpirun", timeout: float | None = None,
-                    labels: dict | None = None, binary: Path | None = None,
-                    progress: TextIO | None = None) -> RunResult:
+def run_compression(
+    folder: Path,
+    sample: Sample,
+    micro: MicroParameters,
+    loading: Loading,
+    *,
+    sample_file: Path | None = None,
+    ranks: int = 1,
+    launcher: str = "mpirun",
+    timeout: float | None = None,
+    labels: dict | None = None,
+    binary: Path | None = None,
+    progress: TextIO | None = None,
+    failure_strain: float | None = None,
+) -> RunResult:
     """Compress one bonded sample in LIGGGHTS until it has failed.
 
     Parameters
     ----------
     folder : Path
-        Where the run's files go (created if missing; earlier results in it
-        are removed first).
+        Where the run's files go (created if missing), held by this process
+        while it runs (``run_folder.locked``); an earlier run's files in it are
+        removed first.
     sample, micro, loading : Sample, MicroParameters, Loading
         The cylinder (m, kg/m^3), the bond micro-parameters (Pa, -) and the
         loading (platen speed in m/s, time step as a fraction of the critical
@@ -180,6 +187,10 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     progress : text stream, optional
         Where to report each checkpoint while the run goes (step, strain,
         stress against the peak, broken bonds, time left); none by default.
+    failure_strain : float, optional
+        The axial strain at which the run is expected to peak (its rock's
+        calibration's, or laboratory critical strain): the progress lines'
+        time left is estimated from it (``failcast.progress``).
 
     Returns
     -------
@@ -192,6 +203,8 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
 
     Raises
     ------
+    FolderBusy
+        Another process is writing into ``folder``.
     EngineError
         LIGGGHTS failed (the message names its log).
     UnphysicalRun, MacroError
@@ -200,51 +213,133 @@ def run_compression(folder: Path, sample: Sample, micro: MicroParameters, loadin
     """
     binary = Path(binary) if binary else engine.binary_path()
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    for finished in ("checkpoints.parquet", "macro.json", "stop.json"):
-        (folder / finished).unlink(missing_ok=True)
-    data_file = folder / "sample.data"
-    if sample_file is None:
-        pack_sample(sample, data_file)
+    with locked(folder):
+        # an earlier run's files go first, its results (which mark a finished run) before
+        # the rest: no stale log, checkpoint file or final state can stand for this run
+        for earlier in EARLIER_RUN_FILES:
+            (folder / earlier).unlink(missing_ok=True)
+        dumps.prepare_frames(folder, loading.dump_every > 0)
+        data_file = folder / "sample.data"
+        if sample_file is None:
+            pack_sample(sample, data_file)
+            sample_file = data_file
+        # of the sample as given: the run's copy also declares the platens' material
+        digests = run_digests(sample_file, binary)
+        write_deck_sample(sample_file, data_file)
+        stats = sample_statistics(data_file, sample)
+        deck = render_compression_deck(folder, sample, stats, micro, loading)
+        started = time.perf_counter()
+        stop_reason = ERROR
+        try:
+            check_sample(packed_cylinder(data_file, sample)[0], sample_file)
+            watcher = (
+                None
+                if progress is None
+                else CheckpointProgress(
+                    folder / "checkpoints.txt",
+                    loading,
+                    (labels or {}).get("run", ""),
+                    progress,
+                    failure_strain,
+                )
+            )
+            log = engine.run_deck(
+                deck,
+                binary=binary,
+                while_running=watcher,
+                ranks=ranks,
+                launcher=launcher,
+                timeout=timeout,
+            )
+            wall_time = time.perf_counter() - started
+            checkpoints = read_checkpoints(folder / "checkpoints.txt")
+            check_run(checkpoints, stats["particles"], sample.cross_section)
+            stop_reason = _logged_stop_reason(log)
+            check_stop(checkpoints, stop_reason, loading.stop_fraction, loading.max_steps)
+            macro = macro_properties(checkpoints)
+            breaks = _checked_breaks(folder, loading, int(checkpoints.broken_bonds.iloc[-1]))
+        except (engine.EngineError, UnphysicalRun, MacroError) as refused:
+            explained = with_likely_cause(refused, folder, stats["particles"], loading)
+            _record_stop(folder, stop_reason, str(explained))
+            if explained is refused:
+                raise
+            raise explained from None
+        _record_stop(folder, stop_reason)
+        checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
+        summary = {
+            **(labels or {}),
+            **macro.as_dict(),
+            **stats,
+            "stop_reason": stop_reason,
+            "time_step": _logged_time_step(log),
+            "steps": int(checkpoints.step.iloc[-1]),
+            "wall_time": wall_time,
+            "ranks": ranks,
+            "sample": asdict(sample),
+            "micro": asdict(micro),
+            "loading": asdict(loading),
+            "engine": str(binary),
+            "digests": digests,
+        }
+        if breaks is not None:
+            catalogue.write_breaks(breaks, folder / "breaks.parquet")
+        write_parquet(checkpoints, folder / "checkpoints.parquet")
+        write_text(folder / "macro.json", json.dumps(summary, indent=2, default=list) + "\n")
+        return RunResult(folder, checkpoints, summary)
+
+
+def _checked_breaks(folder: Path, loading: Loading, broken_bonds: int) -> pd.DataFrame | None:
+    """The engine's catalogue of the run's breaks (None when it was not asked for),
+    checked against the broken bonds that compute bond/broken counted at the stop."""
+    if not loading.break_catalogue:
+        return None
+    breaks = catalogue.read_engine_breaks(folder / BREAKS_FILE)
+    catalogue.check_count(breaks, broken_bonds, folder / BREAKS_FILE)
+    return breaks
+
+
+def with_likely_cause(
+    error: Exception, folder: Path, particles: int, loading: Loading
+) -> Exception:
+    """``error``, led by its likely cause where the engine's own words do not give it:
+    a blow-up ends in "Bond atoms ... missing", a sample that flew apart in
+    "Divide by 0 in variable formula" (the lateral strain of an empty middle)."""
+    unstable = (
+        f"a time step or platen stiffness past stability (loading.dt_fraction "
+        f"{loading.dt_fraction!r} of the critical step, stable up to {STABLE_DT_FRACTION}; "
+        f"loading.platen_stiffness {loading.platen_stiffness!r})"
+    )
+    message = str(error)
+    if "Bond atoms" in message and "missing" in message:
+        cause = (
+            "the run blew up: bonded particles flew further apart than LIGGGHTS follows "
+            f"them; likely cause: {unstable}"
+        )
+    elif "Divide by 0 in variable formula" in message:
+        cause = (
+            f"the sample flew apart{_particles_left(folder / 'checkpoints.txt', particles)}; "
+            f"likely cause: grains that overlap at the start (the sample file), or {unstable}"
+        )
     else:
-        shutil.copyfile(sample_file, data_file)
-    stats = sample_statistics(data_file, sample)
-    deck = render_compression_deck(folder, sample, stats, micro, loading)
-    (folder / "checkpoints.txt").unlink(missing_ok=True)
-    started = time.perf_counter()
-    stop_reason = ERROR
+        return error
+    return engine.EngineError(f"{cause}\n{message}")
+
+
+def _particles_left(checkpoints: Path, particles: int) -> str:
+    """How many of the sample's particles the last checkpoint still had, if it was written."""
     try:
-        watcher = None if progress is None else CheckpointProgress(
-            folder / "checkpoints.txt", loading, (labels or {}).get("run", ""), progress)
-        log = engine.run_deck(deck, ranks=ranks, launcher=launcher, timeout=timeout,
-                              binary=binary, while_running=watcher)
-        wall_time = time.perf_counter() - started
-        checkpoints = read_checkpoints(folder / "checkpoints.txt")
-        check_run(checkpoints, stats["particles"], sample.cross_section)
-        stop_reason = _logged_stop_reason(log)
-        check_stop(checkpoints, stop_reason, loading.stop_fraction, loading.max_steps)
-        macro = macro_properties(checkpoints)
-    except (engine.EngineError, UnphysicalRun, MacroError) as refused:
-        _record_stop(folder, stop_reason, str(refused))
-        raise
-    _record_stop(folder, stop_reason)
-    checkpoints = with_time_to_failure(checkpoints, macro.failure_time)
-    summary = {
-        **(labels or {}), **macro.as_dict(), **stats, "stop_reason": stop_reason,
-        "time_step": _logged_time_step(log), "steps": int(checkpoints.step.iloc[-1]),
-        "wall_time": wall_time, "ranks": ranks,
-        "sample": asdict(sample), "micro": asdict(micro), "loading": asdict(loading),
-        "engine": str(binary),
-    }
-    write_parquet(checkpoints, folder / "checkpoints.parquet")
-    write_text(folder / "macro.json", json.dumps(summary, indent=2, default=list) + "\n")
-    return RunResult(folder, checkpoints, summary)
+        last = read_checkpoints(checkpoints).iloc[-1]
+    except (engine.EngineError, IndexError, ValueError):  # none written, or only its header
+        return ""
+    return f" ({int(last.particles)} of {particles} particles left at step {int(last.step)})"
 
 
 def _record_stop(folder: Path, reason: str, message: str | None = None) -> None:
     """``stop.json``: why the run stopped, and why it was refused if it was."""
-    write_text(folder / "stop.json",
-               json.dumps({"stop_reason": reason, "refused": message}, indent=2) + "\n")
+    write_text(
+        folder / "stop.json",
+        json.dumps({"stop_reason": reason, "refused": message}, indent=2) + "\n",
+    )
 
 
 def _logged_stop_reason(log: Path) -> str:

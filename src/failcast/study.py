@@ -34,6 +34,8 @@ import numpy as np
 
 DESIGNS = ("paper", "generalise")
 VERIFICATION_SEED_OFFSET = 100  # packing seeds of verification runs: clear of training ones
+SHIFT_SEED_OFFSET = 200  # and of the shift runs: clear of both
+SHIFT = "shift"  # the split of the generalise design's shifted runs
 FROM_PAPER = "from_paper"  # a spread read from each rock's reported ranges
 VARIED = ("E_b", "c_b")  # what the paper's ranges vary
 
@@ -55,8 +57,13 @@ class RunSpec:
 
     def labels(self) -> dict:
         """What the run's summary records of its place in the study."""
-        return {"run": self.run_id, "rock": self.rock, "split": self.split, "kind": self.kind,
-                "design": self.design}
+        return {
+            "run": self.run_id,
+            "rock": self.rock,
+            "split": self.split,
+            "kind": self.kind,
+            "design": self.design,
+        }
 
     def as_params(self) -> dict:
         """The spec as plain values: rule params Snakemake compares (a dataclass it ignores)."""
@@ -68,9 +75,13 @@ def paper_spread(rock: dict) -> dict:
     reported = rock.get("paper", {})
     missing = [name for name in VARIED if name not in reported]
     if missing:
-        raise ValueError(f"spread {FROM_PAPER!r} needs the rock's paper.{' and paper.'.join(missing)}")
-    return {name: (reported[name][1] - reported[name][0]) / (reported[name][1] + reported[name][0])
-            for name in VARIED}
+        raise ValueError(
+            f"spread {FROM_PAPER!r} needs the rock's paper.{' and paper.'.join(missing)}"
+        )
+    return {
+        name: (reported[name][1] - reported[name][0]) / (reported[name][1] + reported[name][0])
+        for name in VARIED
+    }
 
 
 def design_spread(config: dict, design: str, rock: dict) -> dict:
@@ -135,17 +146,62 @@ def plan(config: dict, design: str = "paper") -> dict[str, RunSpec]:
         spread = design_spread(config, design, rock)
         for index in range(study["training_runs"]):
             run_id = f"{rock_id}_train{index + 1:02d}"
-            runs[run_id] = RunSpec(run_id, rock_id, "training", "training",
-                                   base_seed if shared_packing else base_seed + index,
-                                   _drawn_factors(spread, rng), particle_dumps=index == 0,
-                                   design=design)
+            runs[run_id] = RunSpec(
+                run_id,
+                rock_id,
+                "training",
+                "training",
+                base_seed if shared_packing else base_seed + index,
+                _drawn_factors(spread, rng),
+                particle_dumps=index == 0,
+                design=design,
+            )
         slightly = _drawn_factors(spread, rng)
-        significantly = {name: rock["significant_change"][name]
-                         for name in sorted(rock["significant_change"])}
-        for suffix, kind, factors in (("1", "slightly modified", slightly),
-                                      ("2", "significantly modified", significantly)):
+        significantly = {
+            name: rock["significant_change"][name] for name in sorted(rock["significant_change"])
+        }
+        for suffix, kind, factors in (
+            ("1", "slightly modified", slightly),
+            ("2", "significantly modified", significantly),
+        ):
             run_id = f"{rock_id}_test{suffix}"
-            seed = base_seed if shared_packing else base_seed + VERIFICATION_SEED_OFFSET + int(suffix)
-            runs[run_id] = RunSpec(run_id, rock_id, "verification", kind, seed, factors,
-                                   particle_dumps=False, design=design)
+            seed = (
+                base_seed if shared_packing else base_seed + VERIFICATION_SEED_OFFSET + int(suffix)
+            )
+            runs[run_id] = RunSpec(
+                run_id,
+                rock_id,
+                "verification",
+                kind,
+                seed,
+                factors,
+                particle_dumps=False,
+                design=design,
+            )
+        if not shared_packing:
+            runs.update(shift_runs(config, rock_id, design))
+    return runs
+
+
+def shift_label(parameter: str, factor: float) -> str:
+    """A shift run's kind: which micro-parameter, by which factor (``nominal`` for 1)."""
+    return "nominal" if factor == 1.0 else f"{parameter} x{factor:g}"
+
+
+def shift_runs(config: dict, rock_id: str, design: str) -> dict[str, RunSpec]:
+    """The graded shift runs of one rock (``study.shift``): each parameter times each
+    factor, on the same packings (seeds clear of the design's other runs), the
+    rock's own values once for all parameters."""
+    shift = config["study"]["shift"]
+    seeds = [config["sample"]["seed"] + SHIFT_SEED_OFFSET + k for k in range(shift["packings"])]
+    levels = {shift_label(p, f): {p: f} for p in shift["parameters"] for f in shift["factors"]}
+    runs = {}
+    for label, factors in levels.items():
+        name = label.replace(" x", "")
+        for packing, seed in enumerate(seeds):
+            run_id = f"{rock_id}_shift_{name}_p{packing + 1}"
+            factors_of_run = {} if label == "nominal" else factors
+            runs[run_id] = RunSpec(
+                run_id, rock_id, SHIFT, label, seed, factors_of_run, False, design
+            )
     return runs

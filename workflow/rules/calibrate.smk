@@ -5,7 +5,7 @@ rule calibrate:
     input:
         unpack(calibration_inputs),
     output:
-        report="results/calibration/{rock}.json",
+        report=CALIBRATION_REPORT,
     log:
         "logs/calibrate/{rock}.log",
     benchmark:
@@ -15,5 +15,6 @@ rule calibrate:
         calibration=calibration_settings(),
         loading=loading_settings(),
         sample=sample_settings(),
+        deck=digests.deck_digest(),
     script:
         "../scripts/calibrate.py"

@@ -1,24 +1,69 @@
 # Shared by the rules: the validated config, the plan of runs, every input
 # function and every list of outputs more than one rule takes.
+import sys
+from pathlib import Path
+
+import failcast
+
+# first, before the modules below: another checkout's failcast (an editable install
+# elsewhere) would run here silently, or lack them
+CHECKOUT = Path(workflow.basedir).resolve()
+if failcast.REPO_ROOT != CHECKOUT:
+    sys.exit(
+        f"failcast: this checkout is {CHECKOUT}, but Python imports failcast from "
+        f"{failcast.REPO_ROOT}, another checkout's install: run `pip install -e "
+        f"{CHECKOUT}`, or set PYTHONPATH={CHECKOUT}/src"
+    )
+
 from failcast import config as configuration
-from failcast import engine, size_effect, study, tradeoff
+from failcast import digests, engine, startup, study
+from failcast.validation import size_effect, tradeoff
 from failcast.calibration import KNOBS
+from failcast.calibration import STUDY_REPORT as CALIBRATION_REPORT
 from failcast.quantities import FEATURE_SETS, PROTOCOLS, TARGETS
 
-# Snakemake's own YAML reading keeps the last of a key given twice: refuse it
-for configfile in workflow.configfiles:
-    configuration.read(configfile)
-configuration.validate(config)
+
+def drop_a_new_working_directory():
+    """The working directory of a refused invocation goes again if it created it (an
+    empty --directory, but for Snakemake's log of this invocation)."""
+    if workflow.overwrite_workdir is not None:
+        startup.remove_if_only(Path.cwd(), set(workflow.logger_manager.get_logfile()))
+
+
+def refuse_unknown_targets():
+    rule_names = [rule.name for rule in workflow.rules if not rule.has_wildcards()]
+    if workflow.is_main_process:
+        problem = startup.unknown_targets(startup.requested_targets(sys.argv), rule_names)
+        with startup.refused("failcast", cleanup=drop_a_new_working_directory):
+            if problem:
+                raise startup.StartError(problem)
+
+
+with startup.refused("failcast", cleanup=drop_a_new_working_directory):
+    misplaced = startup.working_directory_problem(CHECKOUT, Path.cwd())
+    if misplaced:
+        raise startup.StartError(misplaced)
+    # Snakemake's own YAML reading keeps the last of a key given twice: refuse it
+    for configfile in workflow.configfiles:
+        configuration.read(configfile)
+    configuration.validate(config)
 DESIGNS = study.DESIGNS
 RUNS = {design: study.plan(config, design) for design in DESIGNS}
 ROCKS = list(config["rocks"])
 RUN_IDS = sorted({run for plan in RUNS.values() for run in plan})
-SPLITS = ["training", "verification"]
-BENCHMARK = config["benchmark"]
+# the runs that also write their final state (the first training run of each rock,
+# in every design: study.plan), and the rest
+FINAL_STATE_RUNS = sorted(
+    {run for plan in RUNS.values() for run, spec in plan.items() if spec.particle_dumps}
+)
+PLAIN_RUNS = sorted(set(RUN_IDS) - set(FINAL_STATE_RUNS))
+SPLITS = ["training", "verification", study.SHIFT]
+TRADEOFF = config["tradeoff"]
 VALIDATION = config["validation"]
+VALIDATION_SAMPLES = [entry["name"] for entry in VALIDATION["samples"]]
 SIZE_EFFECT = config["size_effect"]
 SIZE_EFFECT_RUNS = size_effect.planned_runs(SIZE_EFFECT)
-SWEEP_POINTS = tradeoff.sweep_points(BENCHMARK, config["loading"]["platen_speed"])
+SWEEP_POINTS = tradeoff.sweep_points(TRADEOFF, config["loading"]["platen_speed"])
 
 
 wildcard_constraints:
@@ -31,6 +76,7 @@ wildcard_constraints:
     features="|".join(FEATURE_SETS),
     point="|".join(SWEEP_POINTS),
     seed=r"\d+",
+    sample="|".join(VALIDATION_SAMPLES),
     scale=r"\d+(\.\d+)?",
 
 
@@ -43,6 +89,11 @@ def packed_sample(rock, seed):
 
 def rock_geometry(wildcards):
     return configuration.normalised(config["rocks"][wildcards.rock]["geometry"])
+
+
+def study_runs(design):
+    """A design's training and verification runs (its shift runs serve `shift` alone)."""
+    return [r for r in RUNS[design].values() if r.split != study.SHIFT]
 
 
 def runs_of(design, split, rock=None):
@@ -153,6 +204,14 @@ def split_summaries(wildcards):
     return run_summaries(wildcards.design, runs_of(wildcards.design, wildcards.split))
 
 
+def split_event_intervals(wildcards):
+    return expand(
+        rules.events.output.intervals,
+        design=wildcards.design,
+        run=runs_of(wildcards.design, wildcards.split),
+    )
+
+
 def dataset_of(split, design=None):
     """The data set of a split: of the rule's own design, or of the one named."""
 
@@ -165,14 +224,34 @@ def dataset_of(split, design=None):
 # ---- learning
 
 
-def all_models(wildcards):
+# the feature set of the study (rule all), and the sets `snakemake compare` sets beside it
+STUDY_SETS = ["paper"]
+COMPARED_SETS = list(FEATURE_SETS)
+
+
+def models_of(design, feature_sets):
     return expand(
         rules.train.output.model,
-        design=wildcards.design,
-        features=FEATURE_SETS,
+        design=design,
+        features=feature_sets,
         target=TARGETS,
         protocol=PROTOCOLS,
     )
+
+
+def all_models(wildcards):
+    """The study's models: its feature set's, every target and protocol."""
+    return models_of(wildcards.design, STUDY_SETS)
+
+
+def compared_models(wildcards):
+    return models_of(wildcards.design, COMPARED_SETS)
+
+
+def evaluation_protocols(wildcards):
+    """Held-out packings only where the design packs a sample per run."""
+    protocols = ["verification", "held-out runs", "leave one rock out"]
+    return protocols + (["held-out packings"] if wildcards.design == "generalise" else [])
 
 
 def explained_model(wildcards):
@@ -185,10 +264,13 @@ def explained_model(wildcards):
     )
 
 
-def all_explanations(wildcards):
-    return expand(
-        rules.shap.output.values, design=wildcards.design, features=FEATURE_SETS, target=TARGETS
-    )
+def explanations_of(feature_sets):
+    def paths(wildcards):
+        return expand(
+            rules.shap.output.values, design=wildcards.design, features=feature_sets, target=TARGETS
+        )
+
+    return paths
 
 
 def moving_window_table(wildcards):
@@ -203,6 +285,24 @@ def rock_training_tables(wildcards):
     return run_tables(wildcards.design, runs_of(wildcards.design, "training", wildcards.rock))
 
 
+def rock_run_tables(wildcards):
+    """Every run of the rock, training and verification."""
+    runs = study_runs(wildcards.design)
+    return run_tables(wildcards.design, [r.run_id for r in runs if r.rock == wildcards.rock])
+
+
+def rock_names():
+    return {rock_id: rock["name"] for rock_id, rock in config["rocks"].items()}
+
+
+def rock_name(wildcards):
+    return config["rocks"][wildcards.rock]["name"]
+
+
+def training_run_count(wildcards):
+    return len(runs_of(wildcards.design, "training"))
+
+
 def rock_training_summaries(wildcards):
     return run_summaries(wildcards.design, runs_of(wildcards.design, "training", wildcards.rock))
 
@@ -211,10 +311,12 @@ def training_summaries(wildcards):
     return run_summaries(wildcards.design, runs_of(wildcards.design, "training"))
 
 
-def first_training_summary(wildcards):
+def first_training_final_state(wildcards):
     """The run whose final state the sample figure shows (it writes one, see study.plan)."""
     first = runs_of(wildcards.design, "training", wildcards.rock)[0]
-    return rules.simulate.output.summary.format(design=wildcards.design, run=first)
+    return rules.simulate_with_final_state.output.final_state.format(
+        design=wildcards.design, run=first
+    )
 
 
 def rock_outputs(rock, design="paper"):
@@ -226,11 +328,11 @@ def rock_outputs(rock, design="paper"):
     )
     per_rock = [
         rules.stress_strain_figure.output.figure,
+        rules.feature_curves_figure.output.figure,
         rules.sample_figure.output.figure,
-        rules.rock_table.output.table,
-        rules.rock_table.output.csv,
+        *rules.rock_table.output,
     ]
-    runs = [r.run_id for r in RUNS[design].values() if r.rock == rock]
+    runs = [r.run_id for r in study_runs(design) if r.rock == rock]
     # both results of every run: a deleted one is made again, even when
     # nothing downstream has to be
     return (
@@ -238,7 +340,21 @@ def rock_outputs(rock, design="paper"):
         + run_tables(design, runs)
         + run_summaries(design, runs)
         + [path.format(design=design, rock=rock) for path in per_rock]
+        + rock_event_outputs(rock, design)  # events.smk
     )
+
+
+def compared_outputs(design):
+    """What `snakemake --cores 2 compare` sets beside the study: the other feature sets,
+    the definitions of failure, transfer across rocks, every kind of cross validation."""
+    compared = [
+        rules.compare_scores.output,
+        [o for name, o in rules.compare_evaluate.output.items() if name != "predictions"],
+        rules.feature_sets.output,
+        rules.failure_definitions.output,
+        rules.transfer.output,
+    ]
+    return [path.format(design=design) for outputs in compared for path in outputs]
 
 
 def final_outputs(design):
@@ -246,54 +362,87 @@ def final_outputs(design):
     learned = [
         rules.metrics.output,
         [o for name, o in rules.verify.output.items() if name != "predictions"],
-        rules.failure_definitions.output,
-        rules.feature_sets.output,
-        rules.transfer.output,
         rules.paper_vs_failcast.output,
         rules.learning_figures.output,
         rules.moving_window_figure.output,
+        rules.environment.output,
+        [o for name, o in rules.evaluate.output.items() if name != "predictions"],
     ]
-    return [o for rock in ROCKS for o in rock_outputs(rock, design)] + [
-        path.format(design=design) for outputs in learned for path in outputs
-    ]
+    verification_figures = expand(
+        list(rules.verification_figures.output), design=design, rock=ROCKS
+    )
+    return (
+        [o for rock in ROCKS for o in rock_outputs(rock, design)]
+        + [path.format(design=design) for outputs in learned for path in outputs]
+        + verification_figures
+    )
+
+
+def summary_inputs(wildcards, design="paper"):
+    """The tables SUMMARY.md is made from, and every output it links to."""
+    return {
+        "metrics": rules.metrics.output.csv.format(design=design),
+        "verification": rules.verify.output.csv.format(design=design),
+        "rock_tables": [rules.rock_table.output.csv.format(design=design, rock=r) for r in ROCKS],
+        "environment": rules.environment.output.record.format(design=design),
+        "skill": rules.evaluate.output.skill_csv.format(design=design),
+        "outputs": final_outputs(design),
+    }
+
+
+def summarised_rocks():
+    """What the summary shows of each rock: its name and the paper's number for it."""
+    return configuration.normalised(
+        {
+            rock_id: {
+                "name": rock["name"],
+                "paper": {"number": rock.get("paper", {}).get("number")},
+            }
+            for rock_id, rock in config["rocks"].items()
+        }
+    )
 
 
 # ---- run time against error (`snakemake --cores 2 tradeoff`)
 
 
 def sweep_inputs(wildcards):
-    return engine_and_calibration(BENCHMARK["rock"])
+    return engine_and_calibration(TRADEOFF["rock"])
 
 
 def sweep_rock(wildcards):
-    return simulated_rock(BENCHMARK["rock"])
+    return simulated_rock(TRADEOFF["rock"])
 
 
 def design_comparison_inputs(wildcards):
     return {
         "metrics": expand(rules.metrics.output.csv, design=DESIGNS),
         "verification": expand(rules.verify.output.csv, design=DESIGNS),
-        "summaries": [s for design in DESIGNS for s in run_summaries(design, list(RUNS[design]))],
+        "summaries": [
+            s
+            for design in DESIGNS
+            for s in run_summaries(design, [r.run_id for r in study_runs(design)])
+        ],
     }
 
 
 def sweep_run_settings(wildcards):
-    """What one sweep run takes from the benchmark section."""
-    return configuration.normalised({k: BENCHMARK[k] for k in ("rock", "reference")})
+    """What one sweep run takes from the tradeoff section."""
+    return configuration.normalised({k: TRADEOFF[k] for k in ("rock", "reference")})
 
 
-def benchmark_settings():
-    return configuration.normalised(BENCHMARK)
+def tradeoff_settings():
+    return configuration.normalised(TRADEOFF)
 
 
 def sweep_summaries(wildcards):
     # every point on each packing seed, against that seed's references (the
     # converged one and one per other platen speed)
-    return expand(rules.tradeoff_run.output.summary, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])
+    return expand(rules.tradeoff_run.output.summary, point=SWEEP_POINTS, seed=TRADEOFF["seeds"])
 
 
 def sweep_tables(wildcards):
-    return expand(rules.tradeoff_run.output.table, point=SWEEP_POINTS, seed=BENCHMARK["seeds"])
+    return expand(rules.tradeoff_run.output.table, point=SWEEP_POINTS, seed=TRADEOFF["seeds"])
 
 
 # ---- ESyS-Particle side by side (`snakemake --cores 2 esys_validation`)
@@ -308,7 +457,22 @@ def validation_settings():
     return configuration.normalised(VALIDATION)
 
 
-# ---- the size-effect target (failcast.size_effect)
+def validation_tables(wildcards):
+    return expand(rules.esys_validation_sample.output.table, sample=VALIDATION_SAMPLES)
+
+
+def switches_inputs(wildcards):
+    """The engine, and the validation of the first sample, whose packing and ESyS run
+    the switch table takes."""
+    return {
+        "engine": rules.engine.output.record,
+        "validated": rules.esys_validation_sample.output.summary.format(
+            sample=VALIDATION_SAMPLES[0]
+        ),
+    }
+
+
+# ---- the size-effect target (failcast.validation.size_effect)
 
 
 def size_effect_geometry(wildcards):
@@ -325,3 +489,63 @@ def size_effect_run_inputs(wildcards):
 
 def size_effect_outputs(pattern):
     return [pattern.format(scale=scale, seed=seed) for scale, seed in SIZE_EFFECT_RUNS]
+
+
+# ---- acoustic-emission events and their figures (events.smk)
+
+
+def event_settings():
+    return configuration.normalised(config["events"])
+
+
+def run_laboratory_modulus(wildcards):
+    """The middle of the run's rock's laboratory E (Pa): the events' time window."""
+    rock = config["rocks"][RUNS[wildcards.design][wildcards.run].rock]
+    return sum(rock["laboratory"]["youngs_modulus"]) / 2
+
+
+def event_inputs(wildcards):
+    """A run's break catalogue and checkpoints, its summary (E, density) and its packing."""
+    run = {"design": wildcards.design, "run": wildcards.run}
+    return {
+        "breaks": rules.simulate.output.breaks.format(**run),
+        "checkpoints": rules.simulate.output.table.format(**run),
+        "summary": rules.simulate.output.summary.format(**run),
+        "sample": simulation_inputs(wildcards)["sample"],
+    }
+
+
+def rock_training_outputs(output):
+    """An output of the rock's training runs: ``output`` (a rule's path) per run."""
+
+    def paths(wildcards):
+        runs = runs_of(wildcards.design, "training", wildcards.rock)
+        return expand(output, design=wildcards.design, run=runs)
+
+    return paths
+
+
+def first_training_run(output):
+    """An output of the rock's first training run, the one the sample figure shows."""
+
+    def path(wildcards):
+        first = runs_of(wildcards.design, "training", wildcards.rock)[0]
+        return output.format(design=wildcards.design, run=first)
+
+    return path
+
+
+def rock_event_outputs(rock, design):
+    """The events of every run of the rock (training and verification), and its three
+    figures."""
+    runs = [r.run_id for r in study_runs(design) if r.rock == rock]
+    figures = [
+        rules.crack_map_figure.output.figure,
+        rules.seismicity_figure.output.figure,
+        rules.magnitude_figure.output.figure,
+    ]
+    return (
+        expand(rules.events.output.events, design=design, run=runs)
+        + expand(rules.events.output.intervals, design=design, run=runs)
+        + [path.format(design=design, rock=rock) for path in figures]
+    )

@@ -6,6 +6,7 @@ rule dataset:
     input:
         tables=split_tables,
         summaries=split_summaries,  # the runs' labels
+        intervals=split_event_intervals,  # the catalogue features
     output:
         table="results/{design}/dataset/{split}.parquet",
     log:

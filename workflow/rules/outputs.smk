@@ -13,13 +13,34 @@ rule stress_strain_figure:
         ),
     log:
         "logs/figures/{design}/stress_strain_{rock}.log",
+    params:
+        rock=rock_config,
     script:
         "../scripts/stress_strain_figure.py"
 
 
+rule feature_curves_figure:
+    input:
+        tables=rock_run_tables,
+    output:
+        figure=report(
+            "results/{design}/figures/features_{rock}.png",
+            caption="../report/feature_curves.rst",
+            category="Numerical sandstones ({design} design)",
+            subcategory="{rock}",
+        ),
+    log:
+        "logs/figures/{design}/features_{rock}.log",
+    params:
+        rock=rock_config,
+        failure=config["learning"]["failure"],
+    script:
+        "../scripts/feature_curves_figure.py"
+
+
 rule sample_figure:
     input:
-        summary=first_training_summary,
+        final_state=first_training_final_state,
     output:
         figure=report(
             "results/{design}/figures/sample_{rock}.png",
@@ -29,6 +50,8 @@ rule sample_figure:
         ),
     log:
         "logs/figures/{design}/sample_{rock}.log",
+    params:
+        name=rock_name,
     script:
         "../scripts/sample_figure.py"
 
@@ -39,6 +62,12 @@ rule rock_table:
     output:
         table="results/{design}/tables/table_{rock}.md",
         csv="results/{design}/tables/table_{rock}.csv",
+        html=report(
+            "results/{design}/tables/table_{rock}.html",
+            caption="../report/rock_table.rst",
+            category="Numerical sandstones ({design} design)",
+            subcategory="{rock}",
+        ),
     log:
         "logs/tables/{design}/table_{rock}.log",
     params:
@@ -54,7 +83,7 @@ rule moving_window_figure:
         figure=report(
             "results/{design}/figures/moving_window.png",
             caption="../report/moving_window.rst",
-            category="Learning",
+            category="Learning ({design} design)",
         ),
     log:
         "logs/figures/{design}/moving_window.log",
@@ -65,8 +94,7 @@ rule moving_window_figure:
 rule learning_figures:
     input:
         models=all_models,
-        shap=all_explanations,
-        predictions=rules.verify.output.predictions,
+        shap=explanations_of(STUDY_SETS),
     output:
         predicted=report(
             "results/{design}/figures/predicted_vs_actual.png",
@@ -74,24 +102,43 @@ rule learning_figures:
             category="Learning ({design} design)",
         ),
         shap=report(
-            expand("results/{{design}}/figures/shap_{features}.png", features=FEATURE_SETS),
+            expand("results/{{design}}/figures/shap_{features}.png", features=STUDY_SETS),
             caption="../report/shap.rst",
             category="Learning ({design} design)",
         ),
-        verification_as=report(
-            "results/{design}/figures/verification_axial_stress.png",
-            caption="../report/verification.rst",
-            category="Verification ({design} design)",
-        ),
-        verification_ttf=report(
-            "results/{design}/figures/verification_time_to_failure_ms.png",
-            caption="../report/verification.rst",
-            category="Verification ({design} design)",
-        ),
     log:
         "logs/figures/{design}/learning.log",
+    params:
+        feature_sets=STUDY_SETS,
+        rock_names=rock_names(),
     script:
         "../scripts/learning_figures.py"
+
+
+rule verification_figures:
+    input:
+        predictions=rules.verify.output.predictions,
+    output:
+        axial_stress=report(
+            "results/{design}/figures/verification_axial_stress_{rock}.png",
+            caption="../report/verification.rst",
+            category="Verification ({design} design)",
+            subcategory="{rock}",
+        ),
+        time_to_failure_ms=report(
+            "results/{design}/figures/verification_time_to_failure_ms_{rock}.png",
+            caption="../report/verification.rst",
+            category="Verification ({design} design)",
+            subcategory="{rock}",
+        ),
+    log:
+        "logs/figures/{design}/verification_{rock}.log",
+    params:
+        rock=rock_config,
+        training_runs=training_run_count,
+        coverage=config["learning"]["coverage"],
+    script:
+        "../scripts/verification_figures.py"
 
 
 rule paper_vs_failcast:
@@ -100,12 +147,13 @@ rule paper_vs_failcast:
         verification=rules.verify.output.csv,
         summaries=training_summaries,
     output:
-        table=report(
-            "results/{design}/tables/paper_vs_failcast.md",
+        table="results/{design}/tables/paper_vs_failcast.md",
+        csv="results/{design}/tables/paper_vs_failcast.csv",
+        html=report(
+            "results/{design}/tables/paper_vs_failcast.html",
             caption="../report/paper_vs_failcast.rst",
             category="Tables ({design} design)",
         ),
-        csv="results/{design}/tables/paper_vs_failcast.csv",
     log:
         "logs/tables/{design}/paper_vs_failcast.log",
     script:
@@ -126,3 +174,28 @@ rule design_comparison:
         "logs/tables/designs.log",
     script:
         "../scripts/design_comparison.py"
+
+
+rule environment:
+    input:
+        engine=rules.engine.output.record,
+    output:
+        record="results/{design}/environment.json",
+    log:
+        "logs/environment/{design}.log",
+    script:
+        "../scripts/environment.py"
+
+
+# what a user reads first: `rule all` makes it
+rule summary:
+    input:
+        unpack(summary_inputs),
+    output:
+        summary="results/SUMMARY.md",
+    log:
+        "logs/summary.log",
+    params:
+        rocks=summarised_rocks(),
+    script:
+        "../scripts/summary.py"

@@ -12,6 +12,7 @@ rule pack:
     params:
         geometry=rock_geometry,
         sample=sample_settings(),
+        packer=digests.packer_digest(),  # a fix of the packer's code packs again
     script:
         "../scripts/pack.py"
 
@@ -22,10 +23,13 @@ rule simulate:
     output:
         table="results/{design}/runs/{run}/checkpoints.parquet",
         summary="results/{design}/runs/{run}/macro.json",
+        breaks="results/{design}/runs/{run}/breaks.parquet",
     log:
         "logs/simulate/{design}/{run}.log",
     benchmark:
         "benchmarks/simulate/{design}/{run}.tsv"
+    wildcard_constraints:
+        run="|".join(PLAIN_RUNS),
     resources:
         tasks=1,
         mpi="mpirun",
@@ -34,5 +38,17 @@ rule simulate:
         rock=run_rock,
         loading=loading_settings(),
         sample=sample_settings(),
+        deck=digests.deck_digest(),  # an edit of the deck runs again
     script:
         "../scripts/simulate.py"
+
+
+# the runs whose final state (particles and intact bonds) the sample figures show
+use rule simulate as simulate_with_final_state with:
+    output:
+        table="results/{design}/runs/{run}/checkpoints.parquet",
+        summary="results/{design}/runs/{run}/macro.json",
+        breaks="results/{design}/runs/{run}/breaks.parquet",
+        final_state="results/{design}/runs/{run}/final.data",
+    wildcard_constraints:
+        run="|".join(FINAL_STATE_RUNS),

@@ -13,6 +13,7 @@ rule size_effect_pack:
     params:
         geometry=size_effect_geometry,
         sample=sample_settings(),
+        packer=digests.packer_digest(),
     script:
         "../scripts/pack.py"
 
@@ -35,6 +36,7 @@ rule size_effect_run:
         rock=simulated_rock(SIZE_EFFECT["rock"]),
         loading=loading_settings(),
         sample=sample_settings(),
+        deck=digests.deck_digest(),
     script:
         "../scripts/size_effect_run.py"
 

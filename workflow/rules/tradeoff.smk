@@ -7,17 +7,19 @@ rule tradeoff_run:
     input:
         unpack(sweep_inputs),
     output:
-        table="results/benchmark/runs/{point}/seed{seed}/checkpoints.parquet",
-        summary="results/benchmark/runs/{point}/seed{seed}/macro.json",
+        table="results/tradeoff/runs/{point}/seed{seed}/checkpoints.parquet",
+        summary="results/tradeoff/runs/{point}/seed{seed}/macro.json",
     log:
         "logs/tradeoff/{point}_seed{seed}.log",
     benchmark:
         "benchmarks/tradeoff/{point}_seed{seed}.tsv"
     params:
-        benchmark=sweep_run_settings,
+        sweep=sweep_run_settings,
         rock=sweep_rock,
         loading=loading_settings(),
         sample=sample_settings(),
+        deck=digests.deck_digest(),
+        packer=digests.packer_digest(),  # it packs its own samples
     script:
         "../scripts/tradeoff_run.py"
 
@@ -29,18 +31,18 @@ rule tradeoff:
         training=dataset_of("training", design="paper"),
         verification=dataset_of("verification", design="paper"),
     output:
-        table="results/benchmark/tradeoff.md",
-        csv="results/benchmark/tradeoff.csv",
-        pareto="results/benchmark/pareto.png",
-        recommended="results/benchmark/recommended.json",
-        round_off="results/benchmark/round_off.md",
-        round_off_csv="results/benchmark/round_off.csv",
-        curve="results/benchmark/learning_curve.md",
-        curve_csv="results/benchmark/learning_curve.csv",
+        table="results/tradeoff/tradeoff.md",
+        csv="results/tradeoff/tradeoff.csv",
+        pareto="results/tradeoff/pareto.png",
+        recommended="results/tradeoff/recommended.json",
+        round_off="results/tradeoff/round_off.md",
+        round_off_csv="results/tradeoff/round_off.csv",
+        curve="results/tradeoff/learning_curve.md",
+        curve_csv="results/tradeoff/learning_curve.csv",
     log:
         "logs/tradeoff/summary.log",
     params:
-        benchmark=benchmark_settings(),
+        sweep=tradeoff_settings(),
         loading=loading_settings(),
     script:
         "../scripts/tradeoff.py"

@@ -5,5 +5,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 from failcast.engine.builder import write_record
+from failcast.outputs import log_written
 
 write_record(snakemake.output.record, jobs=snakemake.threads)
+log_written(snakemake.output)

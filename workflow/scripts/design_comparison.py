@@ -7,7 +7,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from failcast import tables
-from failcast.outputs import read_json
+from failcast.outputs import log_written, read_json
 from failcast.study import DESIGNS
 
 summaries = {design: [] for design in DESIGNS}
@@ -25,3 +25,4 @@ tables.write_table(
     snakemake.output.csv,
     "The paper's design (one packing per rock) beside the generalisation design (a packing per run)",
 )
+log_written(snakemake.output)

@@ -5,7 +5,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 from failcast import comparisons, learning, tables
-from failcast.outputs import read_parquet
+from failcast.outputs import log_written, read_parquet
 
 settings = learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads)
 table = comparisons.failure_definitions(
@@ -22,3 +22,4 @@ tables.write_table(
     f"the stated rule chooses {comparisons.chosen_failure_definition(table)}, "
     f"the study uses {settings.failure}",
 )
+log_written(snakemake.output)

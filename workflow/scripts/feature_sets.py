@@ -7,6 +7,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from failcast import comparisons, learning, tables
+from failcast.outputs import log_written
 
 shap = comparisons.shap_table(learning.load_explanations(snakemake.input.shap))
 tables.write_table(
@@ -21,5 +22,6 @@ tables.write_table(
     shap,
     snakemake.output.shap_table,
     snakemake.output.shap_csv,
-    "Mean |SHAP| per feature; our vz_* are axial, the paper's axial ones most likely vy_*",
+    "Mean absolute SHAP value per feature; our vz_* are axial, the paper's axial ones most likely vy_*",
 )
+log_written(snakemake.output)

@@ -8,10 +8,11 @@ from pathlib import Path
 
 from failcast import figures
 from failcast.dataset import labelled
-from failcast.outputs import read_parquet
+from failcast.outputs import log_written, read_parquet
 
 figures.moving_window_figure(
     labelled(read_parquet(snakemake.input.table), snakemake.config["learning"]["failure"]),
     Path(snakemake.input.table).parent.name,
     snakemake.output.figure,
 )
+log_written(snakemake.output)

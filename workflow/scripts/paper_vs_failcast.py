@@ -7,7 +7,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from failcast import tables
-from failcast.outputs import read_json
+from failcast.outputs import log_written, read_json
 
 tables.write_table(
     tables.paper_vs_failcast(
@@ -19,4 +19,6 @@ tables.write_table(
     snakemake.output.table,
     snakemake.output.csv,
     "The paper's numbers beside failcast's",
+    snakemake.output.html,
 )
+log_written(snakemake.output)

@@ -6,12 +6,15 @@ sys.stderr = open(snakemake.log[0], "w")
 
 from pathlib import Path
 
+from failcast.outputs import log_written
 from failcast.views import sample_views
 
-folder = Path(snakemake.input.summary).parent
+final_state = Path(snakemake.input.final_state)
 sample_views(
-    folder / "sample.data",
-    folder / "final.data",
+    final_state.with_name("sample.data"),
+    final_state,
+    final_state.with_name("breaks.parquet"),
     Path(snakemake.output.figure),
-    f"{snakemake.wildcards.rock}: sample and bonds",
+    f"{snakemake.params.name}: sample and bonds",
 )
+log_written(snakemake.output)

@@ -5,7 +5,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 from failcast import learning
-from failcast.outputs import read_parquet
+from failcast.outputs import log_written, read_parquet
 
 model = learning.load_model(snakemake.input.model)
 rows = learning.learning_rows(
@@ -16,3 +16,4 @@ rows = learning.learning_rows(
 )
 values, explained = learning.shap_values(model, rows, n_jobs=snakemake.threads)
 learning.save_explanation(model, values, explained, snakemake.output.values)
+log_written(snakemake.output)

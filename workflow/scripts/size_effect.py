@@ -4,7 +4,8 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-from failcast.size_effect import size_effect_target
+from failcast.outputs import log_written
+from failcast.validation.size_effect import size_effect_target
 
 size_effect_target(
     dict(snakemake.output),
@@ -12,3 +13,4 @@ size_effect_target(
     tables=list(snakemake.input.tables),
     rock_id=snakemake.params.rock_id,
 )
+log_written(snakemake.output)

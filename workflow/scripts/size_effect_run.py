@@ -8,11 +8,16 @@ from pathlib import Path
 
 from failcast.calibration import rock_micro
 from failcast.engine import binary_from_record
+from failcast.outputs import log_written
 from failcast.parameters import run_parameters
 from failcast.simulation import run_compression
-from failcast.size_effect import scaled_geometry, scaled_loading
+from failcast.validation.size_effect import scaled_geometry, scaled_loading
 
-scale, seed, rock = float(snakemake.wildcards.scale), int(snakemake.wildcards.seed), snakemake.params.rock
+scale, seed, rock = (
+    float(snakemake.wildcards.scale),
+    int(snakemake.wildcards.seed),
+    snakemake.params.rock,
+)
 sample, micro, loading = run_parameters(
     scaled_geometry(rock["geometry"], scale),
     snakemake.params.sample,
@@ -32,3 +37,4 @@ run_compression(
     labels={"run": f"scale{snakemake.wildcards.scale}_seed{seed}", "scale": scale},
     progress=sys.stderr,
 )
+log_written(snakemake.output)

@@ -5,7 +5,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 from failcast import comparisons, learning, tables
-from failcast.outputs import read_parquet
+from failcast.outputs import log_written, read_parquet
 
 settings = learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads)
 tables.write_table(
@@ -19,3 +19,4 @@ tables.write_table(
     snakemake.output.csv,
     f"Transfer across rocks ({settings.repeats} splits; rows {settings.rows})",
 )
+log_written(snakemake.output)

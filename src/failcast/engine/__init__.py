@@ -7,5 +7,12 @@ Command line: ``failcast-engine build`` (prints the binary's path) and
 from failcast.engine.builder import EngineError, binary_path, build, build_key, version
 from failcast.engine.runner import binary_from_record, run_deck
 
-__all__ = ["EngineError", "binary_from_record", "binary_path", "build", "build_key", "run_deck",
-           "version"]
+__all__ = [
+    "EngineError",
+    "binary_from_record",
+    "binary_path",
+    "build",
+    "build_key",
+    "run_deck",
+    "version",
+]

@@ -49,13 +49,23 @@ class LaunchError(ValueError):
 def singleton_environment(environ: Mapping[str, str]) -> dict[str, str]:
     """``environ`` without the job step's identity, for a process run alone,
     which is told to start no support daemon (``ISOLATED_SINGLETON``)."""
-    return {**ISOLATED_SINGLETON,
-            **{name: value for name, value in environ.items()
-               if not name.startswith(STEP_IDENTITY_PREFIXES)}}
+    return {
+        **ISOLATED_SINGLETON,
+        **{
+            name: value
+            for name, value in environ.items()
+            if not name.startswith(STEP_IDENTITY_PREFIXES)
+        },
+    }
 
 
-def launch(command: list[str], *, ranks: int = 1, launcher: str = "mpirun",
-           environ: Mapping[str, str] | None = None) -> tuple[list[str], dict[str, str]]:
+def launch(
+    command: list[str],
+    *,
+    ranks: int = 1,
+    launcher: str = "mpirun",
+    environ: Mapping[str, str] | None = None,
+) -> tuple[list[str], dict[str, str]]:
     """The argument list and environment that start ``command`` on ``ranks`` MPI ranks.
 
     Parameters

@@ -55,14 +55,22 @@ def _check_runnable(binary: Path) -> None:
     if not binary.exists():
         raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
     if not binary.is_file() or not os.access(binary, os.X_OK):
-        raise EngineError(f"LIGGGHTS binary {binary} is not an executable file: "
-                          "run `failcast-engine build --force`")
+        raise EngineError(
+            f"LIGGGHTS binary {binary} is not an executable file: "
+            "run `failcast-engine build --force`"
+        )
 
 
-def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
-             variables: dict[str, object] | None = None, binary: Path | None = None,
-             timeout: float | None = None,
-             while_running: Callable[[], None] | None = None) -> Path:
+def run_deck(
+    deck: Path,
+    *,
+    ranks: int = 1,
+    launcher: str = "mpirun",
+    variables: dict[str, object] | None = None,
+    binary: Path | None = None,
+    timeout: float | None = None,
+    while_running: Callable[[], None] | None = None,
+) -> Path:
     """Run LIGGGHTS on ``deck`` in the deck's folder; return the log's path.
 
     More than one rank starts it with ``launcher -n ranks`` (``mpirun`` here,
@@ -78,6 +86,8 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     _check_runnable(binary)
     deck = Path(deck).resolve()
     log = deck.parent / f"{deck.name}.log"
+    # an earlier run's log would stand for this one if the engine died before writing its own
+    log.unlink(missing_ok=True)
     # unbuffered screen: an error raised on one rank is printed just before
     # MPI_Abort, which would otherwise drop it with the stdio buffer
     command = ["stdbuf", "-o0", str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
@@ -91,21 +101,37 @@ def run_deck(deck: Path, *, ranks: int = 1, launcher: str = "mpirun",
     log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
     # errors raised on one rank only reach the screen, not the log
     if result.returncode != 0 or _first_error_line(log_text) or _first_error_line(result.stdout):
-        raise EngineError(f"LIGGGHTS failed on {deck}: "
-                          f"{_failure_reason(result.returncode, log_text, result)}\nlog: {log}")
+        raise EngineError(
+            f"LIGGGHTS failed on {deck}: "
+            f"{_failure_reason(result.returncode, log_text, result)}\nlog: {log}"
+        )
     if not log.exists():
-        raise EngineError(f"{binary} ran {deck} without writing its log {log}: "
-                          "is it the project's LIGGGHTS? Run `failcast-engine build --force`")
+        raise EngineError(
+            f"{binary} ran {deck} without writing its log {log}: "
+            "is it the project's LIGGGHTS? Run `failcast-engine build --force`"
+        )
     return log
 
 
-def _run_watched(command: list[str], folder: Path, env: dict, timeout: float | None,
-                 while_running: Callable[[], None] | None) -> subprocess.CompletedProcess:
+def _run_watched(
+    command: list[str],
+    folder: Path,
+    env: dict,
+    timeout: float | None,
+    while_running: Callable[[], None] | None,
+) -> subprocess.CompletedProcess:
     """Run ``command`` with its output captured, like ``subprocess.run``, calling
     ``while_running`` every ``WATCH_INTERVAL`` seconds as it waits and once at the end."""
     deadline = None if timeout is None else time.monotonic() + timeout
-    with subprocess.Popen(command, cwd=folder, env=env, stdout=subprocess.PIPE,
-                          stderr=subprocess.PIPE, text=True, errors="replace") as process:
+    with subprocess.Popen(
+        command,
+        cwd=folder,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        errors="replace",
+    ) as process:
         while True:
             waits = [] if deadline is None else [max(deadline - time.monotonic(), 0.0)]
             if while_running is not None:
@@ -144,8 +170,12 @@ def binary_from_record(record: Path | str) -> Path:
     if binary.exists():
         return binary
     if key == build_key():
-        raise EngineError(f"the LIGGGHTS binary of build {key} (named by {record}) is missing "
-                          f"at {binary}: run `failcast-engine build`")
-    raise EngineError(f"{record} names LIGGGHTS build {key}, which is not in the cache "
-                      f"({binary}), and the engine sources now give build {build_key()}: "
-                      f"run `snakemake --cores 2 --forcerun {record}` to record the current build")
+        raise EngineError(
+            f"the LIGGGHTS binary of build {key} (named by {record}) is missing "
+            f"at {binary}: run `failcast-engine build`"
+        )
+    raise EngineError(
+        f"{record} names LIGGGHTS build {key}, which is not in the cache "
+        f"({binary}), and the engine sources now give build {build_key()}: "
+        f"run `snakemake --cores 2 --forcerun {record}` to record the current build"
+    )

@@ -1,0 +1,65 @@
+"""The grid search of a forest's parameters by cross validation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import joblib
+import numpy as np
+import pandas as pd
+from sklearn.model_selection import ParameterGrid
+
+from failcast.learning.forests import fold_scores, predictions_as_forest_grows, tree_count
+from failcast.learning.settings import LearningSettings
+
+
+@dataclass(frozen=True)
+class GridSearch:
+    """The grid points in ``ParameterGrid`` order, their mean cross-validation R²,
+    and the best point's out-of-fold predictions."""
+
+    candidates: list
+    mean_r2: np.ndarray
+    best: int  # the first point of the highest mean R², as GridSearchCV picks it
+    best_out_of_fold: np.ndarray
+
+    @property
+    def best_params(self) -> dict:
+        return dict(self.candidates[self.best])
+
+
+def grid_search(
+    df: pd.DataFrame, target: str, features, folds: list, settings: LearningSettings
+) -> GridSearch:
+    """Every point of ``settings.grid`` scored by cross validation on ``folds``, which
+    must partition the rows.  What GridSearchCV selects, to the bit, for less work:
+    the points that differ only in ``n_estimators`` share one growing forest per fold."""
+    candidates = list(ParameterGrid(settings.grid))
+    groups: dict = {}  # the parameters besides n_estimators -> [(size, candidate index)]
+    for index, params in enumerate(candidates):
+        others = tuple(sorted((k, v) for k, v in params.items() if k != "n_estimators"))
+        groups.setdefault(others, []).append((tree_count(params), index))
+    X, y = df[list(features)], df[target].to_numpy(dtype=float)
+    tasks = [
+        (others, sorted({size for size, _ in members}), fit, validate)
+        for others, members in groups.items()
+        for fit, validate in folds
+    ]
+    results = joblib.Parallel(n_jobs=settings.n_jobs)(
+        joblib.delayed(predictions_as_forest_grows)(
+            dict(others), sizes, settings.seed, X.iloc[fit], y[fit], X.iloc[validate]
+        )
+        for others, sizes, fit, validate in tasks
+    )
+    predicted = np.full((len(candidates), len(df)), np.nan)
+    for (others, sizes, _, validate), per_size in zip(tasks, results):
+        for size, index in groups[others]:
+            predicted[index, validate] = per_size[sizes.index(size)]
+    if np.isnan(predicted).any():
+        raise ValueError("the search's folds must predict every row exactly once")
+    r2 = np.array([fold_scores(y, row, folds)["r2"] for row in predicted])
+    mean_r2 = np.average(r2, axis=1)
+    best = int(np.argmax(mean_r2))
+    return GridSearch(
+        candidates=candidates, mean_r2=mean_r2, best=best, best_out_of_fold=predicted[best]
+    )

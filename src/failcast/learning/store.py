@@ -1,0 +1,39 @@
+"""Trained models written and read back."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import joblib
+
+from failcast.atomic import staged
+from failcast.learning.model import TrainedModel
+from failcast.learning.report import model_list
+from failcast.quantities import DEFAULT_FEATURE_SET
+
+
+def save_model(model: TrainedModel, path) -> Path:
+    """Write ``model`` with joblib so that ``path`` is absent, old or complete."""
+    with staged(path) as scratch:
+        joblib.dump(model, scratch, compress=3)
+    return Path(path)
+
+
+def load_model(path) -> TrainedModel:
+    model = joblib.load(Path(path))
+    if not isinstance(model, TrainedModel):
+        raise TypeError(f"{path} holds a {type(model).__name__}, not a TrainedModel")
+    return model
+
+
+def load_models(paths) -> list:
+    """The models saved at ``paths``, in model_list order."""
+    return model_list([load_model(path) for path in paths])
+
+
+def best_params(models, target: str, protocol: str, feature_set: str = DEFAULT_FEATURE_SET) -> dict:
+    """The search's best parameters of one model among ``models``."""
+    for model in model_list(models):
+        if (model.target, model.protocol, model.feature_set) == (target, protocol, feature_set):
+            return dict(model.best_params)
+    raise ValueError(f"no {feature_set!r} model of {target!r} under {protocol!r} among those given")
