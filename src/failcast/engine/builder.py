@@ -165,7 +165,7 @@ def ensure_build_dependencies(log: Path) -> None:
     tools = ("mpic++", "make", "patch", "xz", "dpkg-source")
 
     def present() -> bool:
-        return all(shutil.which(tool) is not None for tool in tools)
+        return all(shutil.which(tool) is not None for tool in tools) and _mpi_header_present()
 
     if present():
         return
@@ -174,6 +174,18 @@ def ensure_build_dependencies(log: Path) -> None:
         install_debian_packages(BUILD_PACKAGES, log, present)
     except AptError as error:
         raise EngineError(f"the engine's build tools could not be installed: {error}") from None
+
+
+def _mpi_header_present() -> bool:
+    """Whether mpic++ finds mpi.h: Debian's openmpi-bin (which ESyS-Particle pulls
+    in) provides the mpic++ wrapper without the headers of libopenmpi-dev."""
+    try:
+        shown = subprocess.run(
+            ["mpic++", "--showme:incdirs"], capture_output=True, text=True, check=True
+        ).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return False
+    return any((Path(folder) / "mpi.h").exists() for folder in shown.split())
 
 
 def _ensure_deb_src_entry() -> None:
