@@ -142,7 +142,7 @@ properties:
             default: [0.7, 0.85, 1.0, 1.15, 1.3]
           packings: {type: integer, minimum: 1, default: 3, description: "packings per factor, the same for every factor and parameter of a rock (seeds clear of the design's other runs)"}
   calibration:
-    description: "automatic calibration of each rock's E_b, c_b and nu_b to the middle of its laboratory E, UCS and Poisson's ratio"
+    description: "automatic calibration of each rock's E_b, c_b and bond stiffness ratio k_n/k_s to the middle of its laboratory E, UCS and Poisson's ratio"
     type: object
     additionalProperties: false
     default: {}
