@@ -10,7 +10,7 @@
 # given, e.g. `pmix` to try a site that sets it.
 #
 # What it installs and writes:
-#   - apt packages slurm-wlm and munge (Debian's key /etc/munge/munge.key is
+#   - apt packages slurm-wlm, munge and libpmix2 (Debian's key /etc/munge/munge.key is
 #     made by the package, or here with mungekey if missing);
 #   - /etc/slurm/slurm.conf: one node named after this host (`hostname -s`) at
 #     127.0.0.1, with the CPUs, sockets, cores and RealMemory slurmd reads
@@ -29,10 +29,16 @@ CONF=/etc/slurm/slurm.conf
 LOGS=/var/log/slurm
 STATE=/var/lib/slurm
 
-if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "ok installed"; }
+
+# libpmix2: slurmd loads the PMIx library once, when it starts; one started
+# without it fails every `srun --mpi=pmix` step (profiles/slurm's MPI runs)
+if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null \
+    || ! installed libpmix2; then
     DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=900 update -q
     DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=900 install -y -q \
-        --no-install-recommends slurm-wlm munge
+        --no-install-recommends slurm-wlm munge libpmix2
+    PMIX_ADDED=1
 fi
 
 # a daemon is up when its pid file names a live process of that program
@@ -99,7 +105,7 @@ NodeName=$NODE NodeAddr=127.0.0.1 $HARDWARE State=UNKNOWN
 PartitionName=main Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
 
-if ! cmp -s "$NEW_CONF" "$CONF"; then
+if ! cmp -s "$NEW_CONF" "$CONF" || [[ -n "${PMIX_ADDED:-}" ]]; then
     install -m 0644 "$NEW_CONF" "$CONF"
     stop slurmd /run/slurmd.pid
     stop slurmctld /run/slurmctld.pid
