@@ -180,3 +180,23 @@ def drawn(monkeypatch):
         frame = figure.bbox_inches.padded(0.02)
         assert frame.contains(drawn_extent.x0, drawn_extent.y0), "cut off at the figure's edge"
         assert frame.contains(drawn_extent.x1, drawn_extent.y1), "cut off at the figure's edge"
+
+
+def test_shift_figure_draws_every_shifted_parameter_at_print_width(tmp_path):
+    # the study's default shifts two parameters; one column each must still fit
+    rows = [
+        {
+            "scored_as": target,
+            "parameter": parameter,
+            "factor": factor,
+            "learner": learner,
+            "median_r2": 0.9 - abs(factor - 1.0),
+            "median_skill": 0.0 if learner == "rock clock" else 0.2 - abs(factor - 1.0),
+        }
+        for target in learning.TARGETS
+        for parameter in ("E_b", "c_b")
+        for factor in (0.7, 0.85, 1.0, 1.15, 1.3)
+        for learner in ("rock clock", "paper forest", "strain forest")
+    ]
+    path = figures.shift_figure(pd.DataFrame(rows), tmp_path / "shift.png")
+    assert_single_png(path, tmp_path)

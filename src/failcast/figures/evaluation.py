@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from failcast.figures.common import new_figure, run_colours, save
+from failcast.figures.common import MIN_FONT_SIZE, PRINT_WIDTH, new_figure, run_colours, save
 from failcast.quantities import TARGETS
 
 CLOCK = "rock clock"  # its skill is 0 by definition: drawn as the zero line
@@ -20,7 +20,7 @@ def shift_figure(table: pd.DataFrame, path) -> Path:
     targets = [t for t in TARGETS if t in set(table.scored_as)]
     learners = [name for name in dict.fromkeys(table.learner) if name != CLOCK]
     colours = dict(zip(learners, run_colours(len(learners))))
-    figure = new_figure(4.5 * len(parameters), 3.2 * 2 * len(targets))
+    figure = new_figure(min(PRINT_WIDTH, 3.5 * len(parameters)), 3.0 * 2 * len(targets) + 0.8)
     axes = figure.subplots(2 * len(targets), len(parameters), squeeze=False)
     for i, target in enumerate(targets):
         for k, (score, label) in enumerate(
@@ -39,5 +39,7 @@ def shift_figure(table: pd.DataFrame, path) -> Path:
                 ax.set_title(f"{TARGETS[target].label}: {parameter} shifted", fontsize=9)
                 ax.set_xlabel(f"factor on {parameter}")
                 ax.set_ylabel(label)
-    axes[0][0].legend(fontsize=7, loc="lower left")
+    # one legend for every panel, below them: inside, it hides the lines it names
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    figure.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=MIN_FONT_SIZE)
     return save(figure, path)
