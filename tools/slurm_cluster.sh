@@ -10,7 +10,7 @@
 # given, e.g. `pmix` to try a site that sets it.
 #
 # What it installs and writes:
-#   - apt packages slurm-wlm, munge and libpmix2 (Debian's key /etc/munge/munge.key is
+#   - apt packages slurm-wlm, munge and libpmix-dev (Debian's key /etc/munge/munge.key is
 #     made by the package, or here with mungekey if missing);
 #   - /etc/slurm/slurm.conf: one node named after this host (`hostname -s`) at
 #     127.0.0.1, with the CPUs, sockets, cores and RealMemory slurmd reads
@@ -31,13 +31,14 @@ STATE=/var/lib/slurm
 
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "ok installed"; }
 
-# libpmix2: slurmd loads the PMIx library once, when it starts; one started
-# without it fails every `srun --mpi=pmix` step (profiles/slurm's MPI runs)
+# libpmix-dev: slurmd opens PMIx once, when it starts, by its unversioned name
+# (pmix2/lib/libpmix.so, which only the -dev package has); one started without
+# it fails every `srun --mpi=pmix` step (profiles/slurm's MPI runs)
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null \
-    || ! installed libpmix2; then
+    || ! installed libpmix-dev; then
     DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=900 update -q
     DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=900 install -y -q \
-        --no-install-recommends slurm-wlm munge libpmix2
+        --no-install-recommends slurm-wlm munge libpmix-dev
     PMIX_ADDED=1
 fi
 
