@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from failcast.bench import contention
+from failcast.bench import contention, starts
 from failcast.bench import engine as engine_bench
 from failcast.engine.loop_timers import cost_per_particle_step, loop_segments
 from failcast.simulation import run_compression
@@ -199,3 +199,10 @@ def test_a_killed_contention_benchmark_leaves_no_co_runner_behind(tmp_path):
     while _co_runner_pids() and time.monotonic() < deadline:
         time.sleep(0.1)
     assert _co_runner_pids() == []
+
+
+def test_the_starts_benchmark_counts_every_start_of_both_kinds(tmp_path, liggghts):
+    report = starts.starts_benchmark(tmp_path, starts=8, at_once=2, binary=liggghts)
+    assert report["failed"]["own"] == 0, report["first_failure"]
+    assert set(report["failed"]) == {"shared", "own"}
+    assert "| own | 0 of 8 |" in report["markdown"]

@@ -1,14 +1,19 @@
 """How LIGGGHTS is started: the launcher's command line and a lone rank's environment.
 
 That a lone rank really starts inside a Slurm job step, and ranks under srun,
-is shown on a real cluster by tests/test_slurm.py; here the rules themselves.
+is shown on a real cluster by tests/test_slurm.py; here the rules themselves,
+and a lone rank that starts where Open MPI's shared session folder is unusable.
 """
 
 from __future__ import annotations
 
+import socket
+from pathlib import Path
+
 import pytest
 
-from failcast.engine.launch import LaunchError, launch
+from failcast import engine
+from failcast.engine.launch import SESSION_ROOT, LaunchError, launch, launched
 
 ENGINE = ["stdbuf", "-o0", "/opt/liggghts", "-in", "deck.in"]
 
@@ -85,3 +90,39 @@ def test_a_rank_count_that_is_no_positive_integer_is_refused(ranks):
 def test_several_ranks_without_a_launcher_are_refused(launcher):
     with pytest.raises(LaunchError, match="need a launcher"):
         launch(ENGINE, ranks=2, launcher=launcher, environ={})
+
+
+def test_a_lone_rank_and_mpirun_keep_their_session_files_where_they_are_told():
+    _, env = launch(ENGINE, ranks=1, environ={}, session_root="/tmp/own")
+    assert env[SESSION_ROOT] == "/tmp/own"
+    _, env = launch(ENGINE, ranks=2, launcher="mpirun", environ={}, session_root="/tmp/own")
+    assert env[SESSION_ROOT] == "/tmp/own"
+    # a site's own setting wins, and srun's ranks may be on other nodes
+    _, env = launch(ENGINE, ranks=1, environ={SESSION_ROOT: "/scratch"}, session_root="/tmp/own")
+    assert env[SESSION_ROOT] == "/scratch"
+    _, env = launch(ENGINE, ranks=2, launcher="srun", environ={}, session_root="/tmp/own")
+    assert SESSION_ROOT not in env
+
+
+def test_each_launch_has_a_session_folder_of_its_own_removed_after_it():
+    with launched(ENGINE, environ={}) as (_, first), launched(ENGINE, environ={}) as (_, second):
+        roots = [Path(first[SESSION_ROOT]), Path(second[SESSION_ROOT])]
+        assert roots[0] != roots[1] and all(root.is_dir() for root in roots)
+    assert not any(root.exists() for root in roots)
+
+
+def test_a_lone_rank_starts_where_the_shared_session_folder_is_unusable(
+    tmp_path, monkeypatch, liggghts
+):
+    """Every Open MPI singleton is job [0,1]: one that ends removes the
+    folder ``ompi.<host>.<uid>/jf.0/1`` that another, starting, is making.
+    A file in its place makes that failure certain for a singleton that
+    uses the shared folder."""
+    shared = tmp_path / "tmp" / f"ompi.{socket.gethostname().split('.')[0]}.0" / "jf.0"
+    shared.mkdir(parents=True)
+    (shared / "1").write_text("in the way\n")
+    monkeypatch.setenv("TMPDIR", str(tmp_path / "tmp"))  # Open MPI's default root
+    deck = tmp_path / "in.hello"
+    deck.write_text("print hello\n")
+    log = engine.run_deck(deck, binary=liggghts)
+    assert "hello" in log.read_text()

@@ -304,6 +304,29 @@ def test_a_failure_without_an_error_line_gives_the_last_lines(tmp_path):
     assert "exit 3" in str(error.value) and "reading the data file" in str(error.value)
 
 
+def test_a_failed_start_of_open_mpi_is_named_by_its_first_message(tmp_path):
+    deck = tmp_path / "in.nothing"
+    deck.write_text("print hello\n")
+    frame = "-" * 74
+    failing_start = tmp_path / "failing_start"
+    failing_start.write_text(
+        "#!/bin/sh\n"
+        f"echo '{frame}' >&2\n"
+        "echo 'A call to mkdir was unable to create the desired directory:' >&2\n"
+        "echo '  Directory: /tmp/ompi.vm.0/jf.0/1' >&2\n"
+        f"echo '{frame}' >&2\n"
+        "for i in 1 2 3 4 5 6; do echo '*** An error occurred in MPI_Init' >&2; done\n"
+        "exit 1\n"
+    )
+    failing_start.chmod(0o755)
+    with pytest.raises(engine.EngineError) as error:
+        engine.run_deck(deck, binary=failing_start)
+    assert (
+        "Open MPI said: A call to mkdir was unable to create the desired directory: "
+        "Directory: /tmp/ompi.vm.0/jf.0/1"
+    ) in str(error.value)
+
+
 def _engine_processes_in(folder: Path) -> list[int]:
     """Ids of the processes running in ``folder`` (the engine this test started)."""
     found = []

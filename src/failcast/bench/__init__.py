@@ -13,7 +13,9 @@ otherwise:
 - ``packing``: the project's packer and GenGeo side by side (``bench.packing``);
 - ``scaling``: cost and memory per particle as samples grow (``bench.scaling``);
 - ``contention``: one deck beside nothing, arithmetic or a memory stream on
-  the other core (``bench.contention``).
+  the other core (``bench.contention``);
+- ``starts``: lone engine ranks started several at a time, sharing Open MPI's
+  session folder or each with its own (``bench.starts``).
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from failcast.bench.engine import catalogue_benchmark, engine_benchmark, window_
 from failcast.bench.packing import packing_benchmark
 from failcast.bench.scaling import STEPS, TARGET_PARTICLES, scaling_benchmark
 from failcast.bench.stability import stability_benchmark
+from failcast.bench.starts import starts_benchmark
 from failcast.packers import PACKERS
 from failcast.startup import check_command_checkout, user_errors
 
@@ -78,6 +81,10 @@ def _scaling(args) -> dict:
 
 def _contention(args) -> dict:
     return contention_benchmark(args.folder, args.deck, args.rounds)
+
+
+def _starts(args) -> dict:
+    return starts_benchmark(args.folder, args.starts, args.at_once)
 
 
 def existing(kind: str):
@@ -238,6 +245,18 @@ def parser() -> argparse.ArgumentParser:
     )
     contention.add_argument(
         "--rounds", type=int, default=6, help="rounds of the deck beside each co-runner (default 6)"
+    )
+    starts = command(
+        "starts",
+        _starts,
+        "lone engine ranks started several at a time, in Open MPI's shared "
+        "session folder and each in a folder of its own",
+    )
+    starts.add_argument(
+        "--starts", type=int, default=2000, help="starts of each kind (default 2000)"
+    )
+    starts.add_argument(
+        "--at-once", type=int, default=6, help="starts running at a time (default 6)"
     )
     return top
 

@@ -28,7 +28,7 @@ from failcast import REPO_ROOT, __version__
 from failcast.apt import AptError, apt_get, install_debian_packages
 from failcast.atomic import write_text
 from failcast.digests import sources_digest
-from failcast.engine.launch import launch
+from failcast.engine.launch import launched
 
 ENGINE_DIR = REPO_ROOT / "engine"
 PACKAGE_DIR = ENGINE_DIR / "BONDGRAN"
@@ -370,10 +370,11 @@ def build(jobs: int | None = None, force: bool = False) -> Path:
 
 def version(binary: Path) -> str:
     """The binary's version line (it names the project commit it was built from)."""
-    command, env = launch(["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"])
-    result = subprocess.run(
-        command, env=env, input="", capture_output=True, text=True, errors="replace"
-    )
+    engine = ["stdbuf", "-o0", str(binary), "-log", "none", "-echo", "none"]
+    with launched(engine) as (command, env):
+        result = subprocess.run(
+            command, env=env, input="", capture_output=True, text=True, errors="replace"
+        )
     for line in result.stdout.splitlines():
         if line.startswith("LIGGGHTS ("):
             return line.strip()

@@ -14,13 +14,22 @@ from a launcher is PMIx.  Two things follow on a Slurm cluster:
   works once: a second process claiming the same rank is refused.  Started
   without those variables, the process is an ordinary Open MPI singleton, as
   in a batch script or on a workstation.
+
+Open MPI keeps a job's session files under
+``<tmpdir>/ompi.<host>.<uid>/jf.<family>/<job>``, and every singleton is job
+``[0,1]``: singletons that run at once share one folder, and the first to end
+removes it while another is still making it, which fails that one in
+``MPI_Init`` ("orte_session_dir failed").  So every launch made with
+`launched` keeps its session files in a folder of its own.
 """
 
 from __future__ import annotations
 
 import os
 import shlex
-from collections.abc import Mapping
+import tempfile
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 # Variables that hand a launcher's process identity down to its children:
@@ -40,6 +49,9 @@ SRUN_MPI_OPTION = "--mpi=pmix"
 # setting of the site's own wins; srun's PMIx is Slurm's business.
 ISOLATED_SINGLETON = {"OMPI_MCA_ess_singleton_isolated": "1"}
 MPIRUN_CLIENT_CHECK = {"PMIX_MCA_psec": "native"}
+# where Open MPI puts its session folder; srun's ranks may run on other nodes,
+# whose session files are Slurm's business
+SESSION_ROOT = "OMPI_MCA_orte_tmpdir_base"
 
 
 class LaunchError(ValueError):
@@ -65,6 +77,7 @@ def launch(
     ranks: int = 1,
     launcher: str = "mpirun",
     environ: Mapping[str, str] | None = None,
+    session_root: Path | str | None = None,
 ) -> tuple[list[str], dict[str, str]]:
     """The argument list and environment that start ``command`` on ``ranks`` MPI ranks.
 
@@ -82,6 +95,10 @@ def launch(
         option is given).  ``-n ranks`` is appended.
     environ : mapping, optional
         The environment to start from (default: this process's).
+    session_root : path, optional
+        The folder in which a singleton or mpirun keeps Open MPI's session
+        files (``SESSION_ROOT``), unless ``environ`` names one; `launched`
+        gives each launch its own.
 
     Returns
     -------
@@ -94,15 +111,32 @@ def launch(
     environ = dict(os.environ if environ is None else environ)
     if isinstance(ranks, bool) or not isinstance(ranks, int) or ranks < 1:
         raise LaunchError(f"MPI ranks must be a positive integer, got {ranks!r}")
+    own_session = {} if session_root is None else {SESSION_ROOT: str(session_root)}
     if ranks == 1:
-        return list(command), singleton_environment(environ)
+        return list(command), {**own_session, **singleton_environment(environ)}
     start = shlex.split(launcher or "")
     if not start:
         raise LaunchError(f"{ranks} MPI ranks need a launcher (mpirun or srun), got {launcher!r}")
     program = Path(start[0]).name
     if program == "mpirun":  # runs as root here, may share cores
         start += ["--allow-run-as-root", "--oversubscribe"]
-        environ = {**MPIRUN_CLIENT_CHECK, **environ}
+        environ = {**MPIRUN_CLIENT_CHECK, **own_session, **environ}
     elif program == "srun" and not any(arg.startswith("--mpi") for arg in start[1:]):
         start.append(SRUN_MPI_OPTION)
     return start + ["-n", str(ranks)] + list(command), environ
+
+
+@contextmanager
+def launched(
+    command: list[str],
+    *,
+    ranks: int = 1,
+    launcher: str = "mpirun",
+    environ: Mapping[str, str] | None = None,
+) -> Iterator[tuple[list[str], dict[str, str]]]:
+    """`launch`'s argument list and environment, with Open MPI's session files
+    in a folder of this launch's own, which is removed when the block ends."""
+    with tempfile.TemporaryDirectory(prefix="failcast-mpi-") as session_root:
+        yield launch(
+            command, ranks=ranks, launcher=launcher, environ=environ, session_root=session_root
+        )

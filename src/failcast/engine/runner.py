@@ -10,17 +10,35 @@ from collections.abc import Callable
 from pathlib import Path
 
 from failcast.engine.builder import EngineError, binary_path, build_key
-from failcast.engine.launch import launch
+from failcast.engine.launch import launched
 from failcast.outputs import read_json
 
 LAST_LINES = 5  # of the log, in an error that has no ERROR line to name
 WATCH_INTERVAL = 2.0  # s between progress reports of a running engine
+OPEN_MPI_FRAME = "-" * 74  # the dashed line above and below Open MPI's messages
 
 
 def _first_error_line(text: str) -> str | None:
     for line in text.splitlines():
         if line.startswith("ERROR"):
             return line.strip()
+    return None
+
+
+def _first_framed_message(text: str) -> str | None:
+    """The first message Open MPI framed between dashed lines, on one line.
+
+    It says why a start failed ("A call to mkdir was unable to create ...");
+    the lines after it, which a log's tail would show, say only that MPI_Init
+    aborted."""
+    lines: list[str] | None = None
+    for line in text.splitlines():
+        if line.startswith(OPEN_MPI_FRAME):
+            if lines:
+                return " ".join(lines)
+            lines = []
+        elif lines is not None and line.strip():
+            lines.append(line.strip())
     return None
 
 
@@ -43,6 +61,9 @@ def _failure_reason(returncode: int, log_text: str, result: subprocess.Completed
         reason = f"exit {returncode} (128 + {_signal_name(returncode - 128)}: killed?)"
     else:
         reason = f"exit {returncode}"
+    framed = _first_framed_message(result.stderr) or _first_framed_message(result.stdout)
+    if framed:
+        reason += f"; Open MPI said: {framed}"
     tail = (log_text.strip() or result.stdout.strip() or result.stderr.strip()).splitlines()
     if tail:
         reason += "; its last lines:\n  " + "\n  ".join(tail[-LAST_LINES:])
@@ -93,11 +114,13 @@ def run_deck(
     command = ["stdbuf", "-o0", str(binary), "-in", deck.name, "-log", log.name, "-echo", "none"]
     for name, value in (variables or {}).items():
         command += ["-var", name, str(value)]
-    command, env = launch(command, ranks=ranks, launcher=launcher)
-    try:
-        result = _run_watched(command, deck.parent, env, timeout, while_running)
-    except subprocess.TimeoutExpired as error:
-        raise EngineError(f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}") from error
+    with launched(command, ranks=ranks, launcher=launcher) as (command, env):
+        try:
+            result = _run_watched(command, deck.parent, env, timeout, while_running)
+        except subprocess.TimeoutExpired as error:
+            raise EngineError(
+                f"LIGGGHTS timed out after {timeout} s on {deck}; log: {log}"
+            ) from error
     log_text = log.read_bytes().decode(errors="replace") if log.exists() else ""
     # errors raised on one rank only reach the screen, not the log
     if result.returncode != 0 or _first_error_line(log_text) or _first_error_line(result.stdout):

@@ -60,7 +60,7 @@ import pandas as pd
 from failcast.apt import AptError, install_debian_packages
 from failcast.atomic import write_text
 from failcast.compression_deck import platen_modulus
-from failcast.engine.launch import launch
+from failcast.engine.launch import launched
 from failcast.macro import MacroProperties, elastic_modulus, macro_properties
 from failcast.parameters import (
     Loading,
@@ -276,26 +276,26 @@ def run_esys(
     settings = driver_settings(folder, data_file, sample, micro, loading, time_step, esys)
     write_text(folder / "run.json", json.dumps(settings, indent=2) + "\n")
     log = folder / "esys.log"
-    # ESyS's master rank only steers: one worker makes two ranks
-    command, environment = launch(
-        ["esysparticle", str(DRIVER), str(folder / "run.json")], ranks=esys.workers + 1
-    )
-    # master and workers meet several times a step; on a shared machine a rank
-    # that waits by spinning keeps the core from the rank it waits for
-    environment = {**YIELD_WHEN_IDLE, **environment}
     cpu_before, started = _children_cpu_seconds(), time.perf_counter()
-    try:
-        with open(log, "w") as handle:
-            result = subprocess.run(
-                command,
-                cwd=folder,
-                stdout=handle,
-                stderr=subprocess.STDOUT,
-                timeout=esys.timeout,
-                env=environment,
-            )
-    except subprocess.TimeoutExpired:
-        raise EsysError(f"ESyS-Particle timed out after {esys.timeout} s; log: {log}") from None
+    # ESyS's master rank only steers: one worker makes two ranks
+    with launched(
+        ["esysparticle", str(DRIVER), str(folder / "run.json")], ranks=esys.workers + 1
+    ) as (command, environment):
+        # master and workers meet several times a step; on a shared machine a rank
+        # that waits by spinning keeps the core from the rank it waits for
+        environment = {**YIELD_WHEN_IDLE, **environment}
+        try:
+            with open(log, "w") as handle:
+                result = subprocess.run(
+                    command,
+                    cwd=folder,
+                    stdout=handle,
+                    stderr=subprocess.STDOUT,
+                    timeout=esys.timeout,
+                    env=environment,
+                )
+        except subprocess.TimeoutExpired:
+            raise EsysError(f"ESyS-Particle timed out after {esys.timeout} s; log: {log}") from None
     wall_time = time.perf_counter() - started
     core_seconds = _children_cpu_seconds() - cpu_before
     if result.returncode != 0 or not (folder / "esys.json").exists():
