@@ -1,4 +1,4 @@
-"""Readers for the LIGGGHTS outputs the engine tests look at."""
+"""The opening of the engine tests' LIGGGHTS decks, and readers for the outputs they look at."""
 
 from __future__ import annotations
 
@@ -6,6 +6,26 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+
+def bonded_deck_opening(data_file: str, skin: float, contact_model: str) -> list[str]:
+    """The first commands of a deck of a few bonded particles: SI units, fixed
+    boundaries, the atoms of ``data_file``, neighbor lists of skin ``skin`` (m)
+    rebuilt with no delay, and ``contact_model`` for the pairs that touch."""
+    return [
+        "atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom 4",
+        "atom_modify map array",
+        "boundary f f f",
+        "newton off",
+        "communicate single vel yes",
+        "units si",
+        "hard_particles yes",
+        f"read_data {data_file}",
+        f"neighbor {skin} bin",
+        "neigh_modify delay 0",
+        f"pair_style gran model {contact_model} tangential history",
+        "pair_coeff * *",
+    ]
 
 
 def read_dump_frames(path: Path) -> dict[int, pd.DataFrame]:

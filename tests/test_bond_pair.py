@@ -15,7 +15,7 @@ import pytest
 
 from failcast.datafile import BondedSpheres, write_data_file
 from failcast.engine import EngineError, run_deck
-from lammps_io import read_dump_frames, read_thermo
+from lammps_io import bonded_deck_opening, read_dump_frames, read_thermo
 
 
 @dataclass
@@ -111,18 +111,7 @@ class PairDeck:
         return (
             "\n".join(
                 [
-                    "atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom 4",
-                    "atom_modify map array",
-                    "boundary f f f",
-                    "newton off",
-                    "communicate single vel yes",
-                    "units si",
-                    "hard_particles yes",
-                    "read_data pair.data",
-                    "neighbor 0.0005 bin",
-                    "neigh_modify delay 0",
-                    f"pair_style gran model {self.contact_model} tangential history",
-                    "pair_coeff * *",
+                    *bonded_deck_opening("pair.data", 0.0005, self.contact_model),
                     f"fix m1 all property/global youngsModulus peratomtype {b.E}",
                     f"fix m2 all property/global poissonsRatio peratomtype {b.nu}",
                     "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",

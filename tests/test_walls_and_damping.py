@@ -16,7 +16,7 @@ import pytest
 from failcast.datafile import BondedSpheres, write_data_file
 from failcast.deck import write_platen_stl
 from failcast.engine import EngineError, run_deck
-from lammps_io import read_dump_frames
+from lammps_io import bonded_deck_opening, read_dump_frames
 
 DENSITY = 2500.0
 E_BOND = 1.0e9
@@ -27,18 +27,7 @@ def deck_text(loading, contact_E=E_BOND, dt=1.0e-9, platen=""):
     return (
         "\n".join(
             [
-                "atom_style hybrid granular bond/gran n_bondtypes 1 bonds_per_atom 4",
-                "atom_modify map array",
-                "boundary f f f",
-                "newton off",
-                "communicate single vel yes",
-                "units si",
-                "hard_particles yes",
-                "read_data particles.data",
-                "neighbor 0.0002 bin",
-                "neigh_modify delay 0",
-                "pair_style gran model hooke/cylinder tangential history",
-                "pair_coeff * *",
+                *bonded_deck_opening("particles.data", 0.0002, "hooke/cylinder"),
                 f"fix m1 all property/global youngsModulus peratomtype {contact_E} {contact_E}",
                 "fix m2 all property/global poissonsRatio peratomtype 0.25 0.25",
                 "fix m3 all property/global coefficientRestitution peratomtypepair 2 1.0 1.0 1.0 1.0",
