@@ -7,6 +7,7 @@ and a lone rank that starts where Open MPI's shared session folder is unusable.
 
 from __future__ import annotations
 
+import os
 import socket
 from pathlib import Path
 
@@ -97,18 +98,19 @@ def test_a_lone_rank_and_mpirun_keep_their_session_files_where_they_are_told():
     assert env[SESSION_ROOT] == "/tmp/own"
     _, env = launch(ENGINE, ranks=2, launcher="mpirun", environ={}, session_root="/tmp/own")
     assert env[SESSION_ROOT] == "/tmp/own"
-    # a site's own setting wins, and srun's ranks may be on other nodes
-    _, env = launch(ENGINE, ranks=1, environ={SESSION_ROOT: "/scratch"}, session_root="/tmp/own")
-    assert env[SESSION_ROOT] == "/scratch"
+    # srun's ranks may be on other nodes: their session files are Slurm's
     _, env = launch(ENGINE, ranks=2, launcher="srun", environ={}, session_root="/tmp/own")
     assert SESSION_ROOT not in env
 
 
-def test_each_launch_has_a_session_folder_of_its_own_removed_after_it():
+def test_each_launch_has_a_session_folder_of_its_own_removed_after_it(tmp_path):
     with launched(ENGINE, environ={}) as (_, first), launched(ENGINE, environ={}) as (_, second):
         roots = [Path(first[SESSION_ROOT]), Path(second[SESSION_ROOT])]
         assert roots[0] != roots[1] and all(root.is_dir() for root in roots)
     assert not any(root.exists() for root in roots)
+    # a site's session folder holds each launch's own
+    with launched(ENGINE, environ={SESSION_ROOT: str(tmp_path)}) as (_, env):
+        assert Path(env[SESSION_ROOT]).parent == tmp_path
 
 
 def test_a_lone_rank_starts_where_the_shared_session_folder_is_unusable(
@@ -118,10 +120,12 @@ def test_a_lone_rank_starts_where_the_shared_session_folder_is_unusable(
     folder ``ompi.<host>.<uid>/jf.0/1`` that another, starting, is making.
     A file in its place makes that failure certain for a singleton that
     uses the shared folder."""
-    shared = tmp_path / "tmp" / f"ompi.{socket.gethostname().split('.')[0]}.0" / "jf.0"
+    host = socket.gethostname().split(".")[0]
+    shared = tmp_path / "tmp" / f"ompi.{host}.{os.getuid()}" / "jf.0"
     shared.mkdir(parents=True)
     (shared / "1").write_text("in the way\n")
     monkeypatch.setenv("TMPDIR", str(tmp_path / "tmp"))  # Open MPI's default root
+    monkeypatch.delenv(SESSION_ROOT, raising=False)
     deck = tmp_path / "in.hello"
     deck.write_text("print hello\n")
     log = engine.run_deck(deck, binary=liggghts)

@@ -322,9 +322,16 @@ def test_a_failed_start_of_open_mpi_is_named_by_its_first_message(tmp_path):
     with pytest.raises(engine.EngineError) as error:
         engine.run_deck(deck, binary=failing_start)
     assert (
-        "Open MPI said: A call to mkdir was unable to create the desired directory: "
-        "Directory: /tmp/ompi.vm.0/jf.0/1"
+        "Open MPI could not start it: A call to mkdir was unable to create the desired "
+        "directory: Directory: /tmp/ompi.vm.0/jf.0/1"
     ) in str(error.value)
+    # a run that started and failed is not blamed on its start
+    failing_start.write_text(
+        failing_start.read_text().replace("An error occurred in MPI_Init", "rank 0 ended")
+    )
+    with pytest.raises(engine.EngineError) as error:
+        engine.run_deck(deck, binary=failing_start)
+    assert "could not start" not in str(error.value)
 
 
 def _engine_processes_in(folder: Path) -> list[int]:

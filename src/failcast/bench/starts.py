@@ -22,17 +22,30 @@ from failcast.engine.launch import launch, launched
 ROUNDS = 4  # per session-folder choice, interleaved
 
 
-def _start_shared(command: list[str], folder: Path) -> subprocess.CompletedProcess:
-    argv, env = launch(command)
-    return subprocess.run(argv, env=env, cwd=folder, capture_output=True, text=True)
+START_TIMEOUT = 120.0  # s; a start of this deck takes under 1 s, a hung one counts as failed
 
 
-def _start_own(command: list[str], folder: Path) -> subprocess.CompletedProcess:
+def _run(argv: list[str], env: dict, folder: Path) -> str | None:
+    """Why the start failed (its standard error), or None if it ran."""
+    try:
+        result = subprocess.run(
+            argv, env=env, cwd=folder, capture_output=True, text=True, timeout=START_TIMEOUT
+        )
+    except subprocess.TimeoutExpired:
+        return f"timed out after {START_TIMEOUT:.0f} s"
+    return None if result.returncode == 0 else result.stderr.strip() or f"exit {result.returncode}"
+
+
+def _start_shared(command: list[str], folder: Path) -> str | None:
+    return _run(*launch(command), folder)
+
+
+def _start_own(command: list[str], folder: Path) -> str | None:
     with launched(command) as (argv, env):
-        return subprocess.run(argv, env=env, cwd=folder, capture_output=True, text=True)
+        return _run(argv, env, folder)
 
 
-SESSION_FOLDERS: dict[str, Callable[[list[str], Path], subprocess.CompletedProcess]] = {
+SESSION_FOLDERS: dict[str, Callable[[list[str], Path], str | None]] = {
     "shared": _start_shared,
     "own": _start_own,
 }
@@ -52,10 +65,10 @@ def starts_benchmark(folder: Path, starts: int, at_once: int, binary: Path | Non
         for number in range(ROUNDS):
             share = starts // ROUNDS + (number < starts % ROUNDS)
             for name, start in SESSION_FOLDERS.items():
-                for result in pool.map(partial(start, command), [folder] * share):
-                    if result.returncode != 0:
+                for failure in pool.map(partial(start, command), [folder] * share):
+                    if failure is not None:
                         failed[name] += 1
-                        first_failure.setdefault(name, result.stderr.strip()[:2000])
+                        first_failure.setdefault(name, failure[:2000])
     rows = [
         f"| {name} | {failed[name]} of {starts} | {failed[name] / starts:.2%} |"
         for name in SESSION_FOLDERS

@@ -20,7 +20,8 @@ Open MPI keeps a job's session files under
 ``[0,1]``: singletons that run at once share one folder, and the first to end
 removes it while another is still making it, which fails that one in
 ``MPI_Init`` ("orte_session_dir failed").  So every launch made with
-`launched` keeps its session files in a folder of its own.
+`launched` keeps its session files in a folder of its own, made inside the
+site's ``OMPI_MCA_orte_tmpdir_base`` when the environment names one.
 """
 
 from __future__ import annotations
@@ -97,8 +98,8 @@ def launch(
         The environment to start from (default: this process's).
     session_root : path, optional
         The folder in which a singleton or mpirun keeps Open MPI's session
-        files (``SESSION_ROOT``), unless ``environ`` names one; `launched`
-        gives each launch its own.
+        files (``SESSION_ROOT``, in place of any that ``environ`` names);
+        `launched` gives each launch its own.
 
     Returns
     -------
@@ -113,14 +114,14 @@ def launch(
         raise LaunchError(f"MPI ranks must be a positive integer, got {ranks!r}")
     own_session = {} if session_root is None else {SESSION_ROOT: str(session_root)}
     if ranks == 1:
-        return list(command), {**own_session, **singleton_environment(environ)}
+        return list(command), {**singleton_environment(environ), **own_session}
     start = shlex.split(launcher or "")
     if not start:
         raise LaunchError(f"{ranks} MPI ranks need a launcher (mpirun or srun), got {launcher!r}")
     program = Path(start[0]).name
     if program == "mpirun":  # runs as root here, may share cores
         start += ["--allow-run-as-root", "--oversubscribe"]
-        environ = {**MPIRUN_CLIENT_CHECK, **own_session, **environ}
+        environ = {**MPIRUN_CLIENT_CHECK, **environ, **own_session}
     elif program == "srun" and not any(arg.startswith("--mpi") for arg in start[1:]):
         start.append(SRUN_MPI_OPTION)
     return start + ["-n", str(ranks)] + list(command), environ
@@ -135,8 +136,14 @@ def launched(
     environ: Mapping[str, str] | None = None,
 ) -> Iterator[tuple[list[str], dict[str, str]]]:
     """`launch`'s argument list and environment, with Open MPI's session files
-    in a folder of this launch's own, which is removed when the block ends."""
-    with tempfile.TemporaryDirectory(prefix="failcast-mpi-") as session_root:
+    in a folder of this launch's own (inside the site's ``SESSION_ROOT`` if
+    ``environ`` names one), which is removed when the block ends."""
+    environ = dict(os.environ if environ is None else environ)
+    # a killed launcher's ranks may still be writing there as it is removed:
+    # that must not hide why the run ended
+    with tempfile.TemporaryDirectory(
+        prefix="failcast-mpi-", dir=environ.get(SESSION_ROOT), ignore_cleanup_errors=True
+    ) as session_root:
         yield launch(
             command, ranks=ranks, launcher=launcher, environ=environ, session_root=session_root
         )

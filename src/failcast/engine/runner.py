@@ -16,6 +16,8 @@ from failcast.outputs import read_json
 LAST_LINES = 5  # of the log, in an error that has no ERROR line to name
 WATCH_INTERVAL = 2.0  # s between progress reports of a running engine
 OPEN_MPI_FRAME = "-" * 74  # the dashed line above and below Open MPI's messages
+MPI_INIT_ABORT = "An error occurred in MPI_Init"  # Open MPI's line for a failed start
+MAX_MPI_MESSAGE = 400  # characters of Open MPI's message in an error
 
 
 def _first_error_line(text: str) -> str | None:
@@ -25,21 +27,26 @@ def _first_error_line(text: str) -> str | None:
     return None
 
 
-def _first_framed_message(text: str) -> str | None:
-    """The first message Open MPI framed between dashed lines, on one line.
-
-    It says why a start failed ("A call to mkdir was unable to create ...");
-    the lines after it, which a log's tail would show, say only that MPI_Init
-    aborted."""
-    lines: list[str] | None = None
+def _why_mpi_did_not_start(text: str) -> str | None:
+    """For a process that Open MPI failed to start, the first message it framed
+    between dashed lines, on one line: it says why ("A call to mkdir was unable
+    to create ..."), where the lines after it say only that MPI_Init aborted.
+    None for a process that started."""
+    if MPI_INIT_ABORT not in text:
+        return None
+    framed: list[list[str]] = []
+    inside = False
     for line in text.splitlines():
         if line.startswith(OPEN_MPI_FRAME):
-            if lines:
-                return " ".join(lines)
-            lines = []
-        elif lines is not None and line.strip():
-            lines.append(line.strip())
-    return None
+            inside = not inside
+            if inside:
+                framed.append([])
+        elif inside and line.strip():
+            framed[-1].append(line.strip())
+    message = next((" ".join(lines) for lines in framed if lines), None)
+    if message and len(message) > MAX_MPI_MESSAGE:
+        message = message[:MAX_MPI_MESSAGE] + " ..."
+    return message
 
 
 def _signal_name(number: int) -> str:
@@ -50,7 +57,8 @@ def _signal_name(number: int) -> str:
 
 
 def _failure_reason(returncode: int, log_text: str, result: subprocess.CompletedProcess) -> str:
-    """Why a run failed: its ERROR line, the signal that killed it, or its last lines."""
+    """Why a run failed: its ERROR line, else the signal that killed it (or its
+    exit code), why Open MPI could not start it, and its last lines."""
     error_line = _first_error_line(log_text) or _first_error_line(result.stdout)
     if error_line:
         return error_line
@@ -61,9 +69,9 @@ def _failure_reason(returncode: int, log_text: str, result: subprocess.Completed
         reason = f"exit {returncode} (128 + {_signal_name(returncode - 128)}: killed?)"
     else:
         reason = f"exit {returncode}"
-    framed = _first_framed_message(result.stderr) or _first_framed_message(result.stdout)
-    if framed:
-        reason += f"; Open MPI said: {framed}"
+    not_started = _why_mpi_did_not_start(result.stderr) or _why_mpi_did_not_start(result.stdout)
+    if not_started:
+        reason += f"; Open MPI could not start it: {not_started}"
     tail = (log_text.strip() or result.stdout.strip() or result.stderr.strip()).splitlines()
     if tail:
         reason += "; its last lines:\n  " + "\n  ".join(tail[-LAST_LINES:])
@@ -100,8 +108,8 @@ def run_deck(
     ``-var NAME VALUE``.  ``while_running`` is called every few seconds while
     the engine runs, and once when it ends (a progress report).  A failing run
     raises EngineError naming the log and why: the engine's first ERROR line,
-    else the signal that killed it or its last lines; so does a binary that
-    cannot run or writes no log.
+    else the signal that killed it, why Open MPI could not start it, and its
+    last lines; so does a binary that cannot run or writes no log.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
     _check_runnable(binary)
