@@ -205,4 +205,5 @@ def test_the_starts_benchmark_counts_every_start_of_both_kinds(tmp_path, liggght
     report = starts.starts_benchmark(tmp_path, starts=8, at_once=2, binary=liggghts)
     assert report["failed"]["own"] == 0, report["first_failure"]
     assert set(report["failed"]) == {"shared", "own"}
-    assert "| own | 0 of 8 |" in report["markdown"]
+    own_row = next(line for line in report["markdown"].splitlines() if line.startswith("| own "))
+    assert own_row.split("|")[2].strip() == "0 of 8"

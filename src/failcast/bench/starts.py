@@ -16,12 +16,12 @@ from concurrent.futures import ThreadPoolExecutor
 from functools import partial
 from pathlib import Path
 
+import pandas as pd
+
 from failcast import engine
 from failcast.engine.launch import launch, launched
 
 ROUNDS = 4  # per session-folder choice, interleaved
-
-
 START_TIMEOUT = 120.0  # s; a start of this deck takes under 1 s, a hung one counts as failed
 
 
@@ -69,22 +69,17 @@ def starts_benchmark(folder: Path, starts: int, at_once: int, binary: Path | Non
                     if failure is not None:
                         failed[name] += 1
                         first_failure.setdefault(name, failure[:2000])
-    rows = [
-        f"| {name} | {failed[name]} of {starts} | {failed[name] / starts:.2%} |"
-        for name in SESSION_FOLDERS
-    ]
+    table = pd.DataFrame(
+        {
+            "session folder": list(SESSION_FOLDERS),
+            "failed starts": [f"{failed[name]} of {starts}" for name in SESSION_FOLDERS],
+            "share": [f"{failed[name] / starts:.2%}" for name in SESSION_FOLDERS],
+        }
+    )
     return {
         "starts": starts,
         "at_once": at_once,
         "failed": failed,
         "first_failure": first_failure,
-        "markdown": "\n".join(
-            [
-                f"Engine starts, {at_once} at a time:",
-                "",
-                "| session folder | failed starts | share |",
-                "| --- | --- | --- |",
-                *rows,
-            ]
-        ),
+        "markdown": f"Engine starts, {at_once} at a time:\n\n{table.to_markdown(index=False)}",
     }
