@@ -131,7 +131,9 @@ loading:
 learning:
   test_fraction: 0.2
   folds: 5
-  grid: {n_estimators: [100, 300], max_depth: [null, 10, 20], min_samples_leaf: [1, 2, 4]}
+  # one search per feature set and target, under folds grouped by run; each parameter
+  # keeps a plain and a regularised value (docs/learning.md, `failcast-bench grid`)
+  grid: {n_estimators: [100, 300], max_depth: [null, 10], min_samples_leaf: [1, 4]}
   seed: 0
   shap_samples: 1000
   repeats: 10             # seeded 80/20 splits: mean ± std of the test-set scores

@@ -10,9 +10,11 @@ from pathlib import Path
 
 import pytest
 
-from failcast.bench import contention, starts
+from failcast.bench import contention, grid, starts
 from failcast.bench import engine as engine_bench
 from failcast.engine.loop_timers import cost_per_particle_step, loop_segments
+from failcast.learning import LearningSettings
+from failcast.quantities import TARGETS
 from failcast.simulation import run_compression
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
 
@@ -207,3 +209,34 @@ def test_the_starts_benchmark_counts_every_start_of_both_kinds(tmp_path, liggght
     assert set(report["failed"]) == {"shared", "own"}
     own_row = next(line for line in report["markdown"].splitlines() if line.startswith("| own "))
     assert own_row.split("|")[2].strip() == "0 of 8"
+
+
+def test_the_grid_benchmark_finds_the_config_grid_s_point_only_in_a_grid_that_holds_it(
+    tmp_path,
+):
+    """The stress follows one feature, so unlimited depth beats depth 2 under both
+    protocols' folds.  A candidate that keeps depth None selects the config grid's
+    point with the same mean R², to the bit; one that only has depth 2 cannot."""
+    from test_learning import synthetic_runs
+
+    dataset = tmp_path / "training.parquet"
+    synthetic_runs(n_runs=8, n_checkpoints=20, seed=3).to_parquet(dataset)
+    settings = LearningSettings(
+        folds=3,
+        repeats=2,
+        grid={"n_estimators": [5, 10], "max_depth": [None, 2], "min_samples_leaf": [1]},
+        n_jobs=2,
+    )
+    for candidate, same in (
+        ({"n_estimators": [5, 10], "max_depth": [None]}, True),
+        ({"n_estimators": [5, 10], "max_depth": [2]}, False),
+    ):
+        report = grid.grid_benchmark(tmp_path / str(same), dataset, settings, candidate, ("paper",))
+        stress = [row for row in report["searches"] if row["target"] == "axial_stress"]
+        assert [row["search folds"] for row in stress] == ["kfold_shuffled", "group_kfold"]
+        for row in stress:
+            assert "max_depth None" in row["config grid's point"]
+            assert row["same point"] is same
+            assert (row["config grid CV R²"] == row["candidate CV R²"]) is same
+        assert len(report["protocols"]) == len(TARGETS)
+        assert (tmp_path / str(same) / "searches.md").read_text().startswith("| features")

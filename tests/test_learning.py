@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 import numpy as np
@@ -207,7 +208,7 @@ def test_grouped_split_keeps_runs_whole(data, models):
     assert len(train) + len(holdout) == len(data)
     assert not runs_at(data, train) & runs_at(data, holdout)
     assert len(runs_at(data, holdout)) == 3  # ceil(0.2 * 12) runs
-    folds = learning.cv_folds(data, "grouped", TINY)
+    folds = learning.cv_folds(data, "group_kfold", TINY)
     assert len(folds) == TINY.folds
     validated = np.concatenate([val for _, val in folds])
     assert sorted(validated) == list(range(len(data)))
@@ -257,6 +258,42 @@ def test_training_twice_gives_identical_models(data, models):
     )
     assert again.best_params == first.best_params
     assert again.interval_halfwidth == first.interval_halfwidth
+
+
+def test_both_protocols_take_the_point_and_grouped_folds_of_one_search(data, models):
+    """One search per target, under folds grouped by run, serves both protocols.  Its
+    out-of-fold predictions of the best point, grown by warm start, are those of
+    forests fitted afresh, so the models that take them score as the models would
+    that fitted their grouped folds themselves."""
+    for target in learning.TARGETS:
+        search = learning.search_model(data, target, TINY)
+        rows = learning.learning_rows(data, target, FEATURES, TINY.rows)
+        folds = learning.cv_folds(rows, "group_kfold", TINY)
+        params = search.result.best_params
+        fresh = learning.out_of_fold(rows, target, params, FEATURES, folds, TINY)
+        np.testing.assert_array_equal(search.result.best_out_of_fold, fresh)
+        for protocol in learning.PROTOCOLS:
+            model = models[target][protocol]
+            assert model.best_params == params
+            given = learning.train_and_score(
+                data, target, protocol, dataclasses.replace(TINY, n_jobs=2), search=search
+            )
+            pd.testing.assert_frame_equal(given.test_scores, model.test_scores)
+            for kind in learning.CV_KINDS:
+                np.testing.assert_array_equal(
+                    given.cv_scores[kind]["r2"], model.cv_scores[kind]["r2"]
+                )
+            assert given.interval_halfwidth == model.interval_halfwidth
+
+
+def test_a_search_of_another_target_or_settings_is_refused(data):
+    search = learning.search_model(data, "axial_stress", TINY)
+    with pytest.raises(ValueError, match="axial_stress.*rerun the search"):
+        learning.train_and_score(data, "time_to_failure_ms", "grouped", TINY, search=search)
+    with pytest.raises(ValueError, match="rerun the search"):
+        learning.train_and_score(
+            data, "axial_stress", "random", dataclasses.replace(TINY, seed=1), search=search
+        )
 
 
 def test_the_grid_search_selects_and_scores_as_scikit_learns_to_the_bit(data):

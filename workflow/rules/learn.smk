@@ -1,12 +1,29 @@
 # Random Forests per feature set, target and protocol (the paper's random split,
-# and a split grouped by run); SHAP; the verification runs; every score beside the
+# and a split grouped by run), both protocols at the point of one grid search; SHAP; the verification runs; every score beside the
 # baselines without pseudo-AE; and, for `snakemake compare`, the tables that compare
 # feature sets, failure definitions, cross-rock transfer and kinds of cross validation.
+
+
+rule search:
+    input:
+        dataset=dataset_of("training"),
+    output:
+        search="results/{design}/models/{features}/{target}_search.joblib",
+    log:
+        "logs/search/{design}/{features}/{target}.log",
+    benchmark:
+        "benchmarks/search/{design}/{features}/{target}.tsv"
+    threads: 2
+    params:
+        learning=learning_settings(),
+    script:
+        "../scripts/search.py"
 
 
 rule train:
     input:
         dataset=dataset_of("training"),
+        search=rules.search.output.search,
     output:
         model="results/{design}/models/{features}/{target}_{protocol}.joblib",
     log:

@@ -235,10 +235,10 @@ properties:
       test_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.2, description: "hold-out share (the paper's 80/20 split)"}
       folds: {type: integer, minimum: 2, default: 5, description: "K of the K-fold cross validation"}
       grid:
-        description: "GridSearchCV grid over the Random Forest's hyper-parameters"
+        description: "the grid of the Random Forest's hyper-parameters, searched once per feature set and target under folds grouped by run"
         type: object
         additionalProperties: false
-        default: {n_estimators: [100, 300], max_depth: [null, 10, 20], min_samples_leaf: [1, 2, 4]}
+        default: {n_estimators: [100, 300], max_depth: [null, 10], min_samples_leaf: [1, 4]}
         properties:
           n_estimators: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
           max_depth: {type: array, minItems: 1, items: {type: [integer, "null"], minimum: 1}}

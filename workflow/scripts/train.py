@@ -1,4 +1,4 @@
-"""Snakemake: grid-search, score and refit one model (feature set, target, protocol)."""
+"""Snakemake: score and refit one model (feature set, target, protocol) at its search's point."""
 
 import sys
 
@@ -13,6 +13,7 @@ model = learning.train_and_score(
     snakemake.wildcards.protocol,
     learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads),
     feature_set=snakemake.wildcards.features,
+    search=learning.load_search(snakemake.input.search),
 )
 learning.save_model(model, snakemake.output.model)
 mean, std = model.test_metrics["r2"]

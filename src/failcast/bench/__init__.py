@@ -14,6 +14,8 @@ otherwise:
 - ``scaling``: cost and memory per particle as samples grow (``bench.scaling``);
 - ``contention``: one deck beside nothing, arithmetic or a memory stream on
   the other core (``bench.contention``);
+- ``grid``: the grid search on the config's grid and on a smaller one, under
+  each protocol's folds (``bench.grid``);
 - ``starts``: lone engine ranks started several at a time, sharing Open MPI's
   session folder or each with its own (``bench.starts``).
 """
@@ -29,11 +31,14 @@ from failcast import config as configuration
 from failcast.atomic import write_text
 from failcast.bench.contention import contention_benchmark
 from failcast.bench.engine import catalogue_benchmark, engine_benchmark, window_benchmark
+from failcast.bench.grid import grid_benchmark
 from failcast.bench.packing import packing_benchmark
 from failcast.bench.scaling import STEPS, TARGET_PARTICLES, scaling_benchmark
 from failcast.bench.stability import stability_benchmark
 from failcast.bench.starts import starts_benchmark
+from failcast.learning.settings import LearningSettings
 from failcast.packers import PACKERS
+from failcast.quantities import FEATURE_SETS
 from failcast.startup import check_command_checkout, user_errors
 
 
@@ -81,6 +86,21 @@ def _scaling(args) -> dict:
 
 def _contention(args) -> dict:
     return contention_benchmark(args.folder, args.deck, args.rounds)
+
+
+def _grid(args) -> dict:
+    learning = configuration.load(args.config)["learning"]
+    settings = LearningSettings(**configuration.normalised(learning), n_jobs=2)
+    try:
+        candidate = json.loads(args.candidate)
+    except json.JSONDecodeError as error:
+        raise ValueError(f"--candidate is not JSON: {error}") from None
+    if not isinstance(candidate, dict):
+        raise ValueError("--candidate must be a JSON object of parameter -> values")
+    LearningSettings(grid=candidate)  # an unknown parameter is refused here, in one line
+    return grid_benchmark(
+        args.folder, args.dataset, settings, candidate, tuple(args.features or FEATURE_SETS)
+    )
 
 
 def _starts(args) -> dict:
@@ -245,6 +265,31 @@ def parser() -> argparse.ArgumentParser:
     )
     contention.add_argument(
         "--rounds", type=int, default=6, help="rounds of the deck beside each co-runner (default 6)"
+    )
+    grid = command(
+        "grid",
+        _grid,
+        "the grid search on the config's grid and on a candidate grid, under the "
+        "folds of each protocol: the points selected and the time taken",
+    )
+    config_option(grid)
+    grid.add_argument(
+        "--dataset",
+        type=existing("file"),
+        default="results/paper/dataset/training.parquet",
+        help="the training data set (default results/paper/dataset/training.parquet)",
+    )
+    grid.add_argument(
+        "--candidate",
+        required=True,
+        help="the smaller grid, as JSON: '{\"max_depth\": [null, 10], ...}'",
+    )
+    grid.add_argument(
+        "--features",
+        action="append",
+        choices=list(FEATURE_SETS),
+        default=None,
+        help="only this feature set (repeatable; default all)",
     )
     starts = command(
         "starts",

@@ -6,9 +6,10 @@ One model per target, feature set and protocol.  What is scored, and how:
   hold-out of ``repeats`` seeded 80/20 splits, as mean and standard
   deviation (ddof 1) over the repeats.  Each split refits the search's best
   parameters on its 80 % and scores its 20 %.  The parameters are selected
-  once, by the grid search over all training rows, so the selection has seen
-  every split's test rows: the spread of the grid's cross-validation R²
-  (``grid_r2_spread``) bounds that optimism.
+  once per feature set and target, for both protocols, by the grid search over
+  all training rows under folds grouped by run (``search_model``), so the
+  selection has seen every split's test rows: the spread of the grid's
+  cross-validation R² (``grid_r2_spread``) bounds that optimism.
 - **cross-validation scores**, reported apart and labelled as such: the best
   parameters' K folds, shuffled (``KFold(shuffle=True)``) and unshuffled
   (scikit-learn's default, contiguous blocks of rows), and grouped by run.
@@ -70,9 +71,16 @@ from failcast.learning.rows import (
     learning_rows,
     until_failure,
 )
-from failcast.learning.search import GridSearch, grid_search
+from failcast.learning.search import GridSearch, ModelSearch, grid_search, search_model
 from failcast.learning.settings import CV_KINDS, METRICS, ROWS, SPANS, LearningSettings
-from failcast.learning.store import best_params, load_model, load_models, save_model
+from failcast.learning.store import (
+    best_params,
+    load_model,
+    load_models,
+    load_search,
+    save_model,
+    save_search,
+)
 from failcast.learning.verification import coverage_table, predictions, verification_summary, verify
 from failcast.quantities import PROTOCOLS, TARGETS
 
@@ -85,6 +93,7 @@ __all__ = [
     "TARGETS",
     "GridSearch",
     "LearningSettings",
+    "ModelSearch",
     "TrainedModel",
     "add_targets",
     "best_params",
@@ -104,6 +113,7 @@ __all__ = [
     "load_explanations",
     "load_model",
     "load_models",
+    "load_search",
     "mean_std",
     "metrics_of",
     "metrics_table",
@@ -113,6 +123,8 @@ __all__ = [
     "repeated_split_scores",
     "save_explanation",
     "save_model",
+    "save_search",
+    "search_model",
     "shap_importance",
     "shap_values",
     "split_predictions",

@@ -25,7 +25,7 @@ from failcast.learning.rows import (
     feature_list,
     learning_rows,
 )
-from failcast.learning.search import grid_search
+from failcast.learning.search import ModelSearch, search_model
 from failcast.learning.settings import CV_KINDS, METRICS, SEARCH_FOLDS, LearningSettings
 from failcast.quantities import DEFAULT_FEATURE_SET
 
@@ -74,8 +74,10 @@ def train_and_score(
     protocol: str,
     settings: LearningSettings | None = None,
     feature_set: str = DEFAULT_FEATURE_SET,
+    search: ModelSearch | None = None,
 ) -> TrainedModel:
-    """Grid-search, score and refit a Random Forest for ``target`` under ``protocol``.
+    """Score and refit a Random Forest for ``target`` under ``protocol`` at the best
+    point of the grid search of (``feature_set``, ``target``).
 
     Parameters
     ----------
@@ -91,6 +93,9 @@ def train_and_score(
         Hold-out share, folds, grid, seed, repeats, rows, interval coverage.
     feature_set : str
         A key of ``quantities.FEATURE_SETS``.
+    search : ModelSearch, optional
+        The grid search of (``feature_set``, ``target``) on the same rows and
+        settings (``search_model``), shared by both protocols; made here if not given.
 
     Returns
     -------
@@ -104,12 +109,15 @@ def train_and_score(
     check_protocol(protocol)
     features = feature_list(feature_set)
     df = learning_rows(train_df, target, features, settings.rows)
+    if search is None:
+        search = search_model(train_df, target, settings, feature_set)
+    search.check_serves(target, feature_set, settings, len(df))
+    grid = search.result
+    params = grid.best_params
     folds = {kind: cv_folds(df, kind, settings) for kind in CV_KINDS}
-    search = grid_search(df, target, features, folds[SEARCH_FOLDS[protocol]], settings)
-    params = search.best_params
     test_scores, holdout = repeated_split_scores(df, target, protocol, params, features, settings)
     # the search has already predicted its own folds with the best parameters
-    predicted = {SEARCH_FOLDS[protocol]: search.best_out_of_fold}
+    predicted = {SEARCH_FOLDS: grid.best_out_of_fold}
     for kind in CV_KINDS:
         if kind not in predicted:
             predicted[kind] = out_of_fold(df, target, params, features, folds[kind], settings)
@@ -123,7 +131,7 @@ def train_and_score(
         features=tuple(features),
         estimator=fitted(params, df, features, target, settings.seed, settings.n_jobs),
         best_params=params,
-        grid_r2_spread=float(np.max(search.mean_r2) - np.median(search.mean_r2)),
+        grid_r2_spread=float(np.max(grid.mean_r2) - np.median(grid.mean_r2)),
         test_scores=test_scores,
         cv_scores={kind: fold_scores(actual, predicted[kind], folds[kind]) for kind in CV_KINDS},
         holdout=holdout,

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 from sklearn.model_selection import GroupKFold, GroupShuffleSplit, KFold, train_test_split
 
-from failcast.learning.settings import CV_KINDS, ROWS, SEARCH_FOLDS, LearningSettings
+from failcast.learning.settings import CV_KINDS, ROWS, LearningSettings
 from failcast.quantities import ALL_TARGETS, FEATURE_SETS, PROTOCOLS
 
 
@@ -116,8 +116,7 @@ def holdout_split(
 
 def cv_folds(df: pd.DataFrame, kind: str, settings: LearningSettings) -> list:
     """(fit, validate) position pairs into ``df`` for one kind of cross validation
-    (a key of CV_KINDS, or a protocol: the search's folds under it)."""
-    kind = SEARCH_FOLDS.get(kind, kind)
+    (a key of CV_KINDS)."""
     if kind not in CV_KINDS:
         raise ValueError(f"unknown cross validation {kind!r}; choose one of {list(CV_KINDS)}")
     positions = np.arange(len(df))

@@ -1,7 +1,9 @@
-"""The grid search of a forest's parameters by cross validation."""
+"""The grid search of a forest's parameters by cross validation, and the one search
+of a (feature set, target) that both protocols' models take."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import joblib
@@ -10,7 +12,9 @@ import pandas as pd
 from sklearn.model_selection import ParameterGrid
 
 from failcast.learning.forests import fold_scores, predictions_as_forest_grows, tree_count
-from failcast.learning.settings import LearningSettings
+from failcast.learning.rows import cv_folds, feature_list, learning_rows
+from failcast.learning.settings import SEARCH_FOLDS, LearningSettings
+from failcast.quantities import DEFAULT_FEATURE_SET
 
 
 @dataclass(frozen=True)
@@ -62,4 +66,51 @@ def grid_search(
     best = int(np.argmax(mean_r2))
     return GridSearch(
         candidates=candidates, mean_r2=mean_r2, best=best, best_out_of_fold=predicted[best]
+    )
+
+
+@dataclass(frozen=True)
+class ModelSearch:
+    """The grid search of one (feature set, target) on its learning rows, under
+    folds grouped by run (``SEARCH_FOLDS``): both protocols' models take its
+    best point, and its out-of-fold predictions as their grouped cross validation."""
+
+    target: str
+    feature_set: str
+    settings: LearningSettings
+    rows: int
+    result: GridSearch
+
+    def check_serves(self, target: str, feature_set: str, settings: LearningSettings, rows: int):
+        """Refuse, in one line, a model whose rows or settings are not the search's own."""
+        made_for = (self.target, self.feature_set, self.rows, _without_jobs(self.settings))
+        if made_for != (target, feature_set, rows, _without_jobs(settings)):
+            raise ValueError(
+                f"the grid search of {self.feature_set}/{self.target} ({self.rows} rows) was "
+                f"made with other rows or settings than the {feature_set}/{target} model's "
+                f"({rows} rows); rerun the search"
+            )
+
+
+def _without_jobs(settings: LearningSettings) -> LearningSettings:
+    return dataclasses.replace(settings, n_jobs=1)
+
+
+def search_model(
+    train_df: pd.DataFrame,
+    target: str,
+    settings: LearningSettings | None = None,
+    feature_set: str = DEFAULT_FEATURE_SET,
+) -> ModelSearch:
+    """The grid search of ``target`` from ``feature_set`` on ``train_df``'s learning rows."""
+    settings = settings or LearningSettings()
+    features = feature_list(feature_set)
+    df = learning_rows(train_df, target, features, settings.rows)
+    folds = cv_folds(df, SEARCH_FOLDS, settings)
+    return ModelSearch(
+        target=target,
+        feature_set=feature_set,
+        settings=settings,
+        rows=len(df),
+        result=grid_search(df, target, features, folds, settings),
     )

@@ -12,8 +12,9 @@ METRICS = ("r2", "mae", "mse")
 ROWS = ("until_failure", "all")
 SPANS = ("whole curve", "until failure")
 CV_KINDS = ("kfold_shuffled", "kfold_unshuffled", "group_kfold")
-# the cross validation the grid search runs under each protocol
-SEARCH_FOLDS = {"random": "kfold_shuffled", "grouped": "group_kfold"}
+# the cross validation of the one grid search that serves both protocols: folds
+# grouped by run, as the verification runs are runs the forest has never seen
+SEARCH_FOLDS = "group_kfold"
 
 
 def _learning_default(key: str):

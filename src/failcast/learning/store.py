@@ -1,4 +1,4 @@
-"""Trained models written and read back."""
+"""Trained models and grid searches written and read back."""
 
 from __future__ import annotations
 
@@ -9,21 +9,38 @@ import joblib
 from failcast.atomic import staged
 from failcast.learning.model import TrainedModel
 from failcast.learning.report import model_list
+from failcast.learning.search import ModelSearch
 from failcast.quantities import DEFAULT_FEATURE_SET
 
 
-def save_model(model: TrainedModel, path) -> Path:
-    """Write ``model`` with joblib so that ``path`` is absent, old or complete."""
+def _save(value, path) -> Path:
+    """Write ``value`` with joblib so that ``path`` is absent, old or complete."""
     with staged(path) as scratch:
-        joblib.dump(model, scratch, compress=3)
+        joblib.dump(value, scratch, compress=3)
     return Path(path)
 
 
+def _load(path, kind: type):
+    value = joblib.load(Path(path))
+    if not isinstance(value, kind):
+        raise TypeError(f"{path} holds a {type(value).__name__}, not a {kind.__name__}")
+    return value
+
+
+def save_model(model: TrainedModel, path) -> Path:
+    return _save(model, path)
+
+
 def load_model(path) -> TrainedModel:
-    model = joblib.load(Path(path))
-    if not isinstance(model, TrainedModel):
-        raise TypeError(f"{path} holds a {type(model).__name__}, not a TrainedModel")
-    return model
+    return _load(path, TrainedModel)
+
+
+def save_search(search: ModelSearch, path) -> Path:
+    return _save(search, path)
+
+
+def load_search(path) -> ModelSearch:
+    return _load(path, ModelSearch)
 
 
 def load_models(paths) -> list:
