@@ -265,13 +265,15 @@ def test_both_protocols_take_the_point_and_grouped_folds_of_one_search(data, mod
     out-of-fold predictions of the best point, grown by warm start, are those of
     forests fitted afresh, so the models that take them score as the models would
     that fitted their grouped folds themselves."""
+    growing = dataclasses.replace(TINY, grid={**TINY.grid, "n_estimators": [20, 10]})
     for target in learning.TARGETS:
-        search = learning.search_model(data, target, TINY)
         rows = learning.learning_rows(data, target, FEATURES, TINY.rows)
         folds = learning.cv_folds(rows, "group_kfold", TINY)
+        grown = learning.search_model(data, target, growing).result
+        fresh = learning.out_of_fold(rows, target, grown.best_params, FEATURES, folds, TINY)
+        np.testing.assert_array_equal(grown.best_out_of_fold, fresh)
+        search = learning.search_model(data, target, TINY)
         params = search.result.best_params
-        fresh = learning.out_of_fold(rows, target, params, FEATURES, folds, TINY)
-        np.testing.assert_array_equal(search.result.best_out_of_fold, fresh)
         for protocol in learning.PROTOCOLS:
             model = models[target][protocol]
             assert model.best_params == params
@@ -286,14 +288,20 @@ def test_both_protocols_take_the_point_and_grouped_folds_of_one_search(data, mod
             assert given.interval_halfwidth == model.interval_halfwidth
 
 
-def test_a_search_of_another_target_or_settings_is_refused(data):
+def test_a_search_of_another_target_rows_or_settings_is_refused(data):
+    """Its out-of-fold predictions are by row: rows of the same count but other
+    values are refused as well as another target or grid."""
     search = learning.search_model(data, "axial_stress", TINY)
-    with pytest.raises(ValueError, match="axial_stress.*rerun the search"):
+    with pytest.raises(ValueError, match="time_to_failure_ms model; rerun the search"):
         learning.train_and_score(data, "time_to_failure_ms", "grouped", TINY, search=search)
-    with pytest.raises(ValueError, match="rerun the search"):
-        learning.train_and_score(
-            data, "axial_stress", "random", dataclasses.replace(TINY, seed=1), search=search
-        )
+    other_grid = dataclasses.replace(TINY, grid={**TINY.grid, "max_depth": [None, 4]})
+    with pytest.raises(ValueError, match="other search settings; rerun the search"):
+        learning.train_and_score(data, "axial_stress", "random", other_grid, search=search)
+    shifted = data.assign(vx_std=data["vx_std"] + 1.0)
+    with pytest.raises(ValueError, match=f"other rows \\({len(data)}\\); rerun the search"):
+        learning.train_and_score(shifted, "axial_stress", "random", TINY, search=search)
+    other_repeats = dataclasses.replace(TINY, repeats=2)  # not a setting of the search
+    assert learning.train_and_score(data, "axial_stress", "grouped", other_repeats, search=search)
 
 
 def test_the_grid_search_selects_and_scores_as_scikit_learns_to_the_bit(data):

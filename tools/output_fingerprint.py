@@ -13,7 +13,7 @@ more than that:
 - JSON: the content, without the fields that measure the machine rather
   than the study (wall times, the engine's path and version line);
 - CSV tables: the values, without the rows and columns that report run times; a
-  Markdown table with a CSV twin stands for the same table and is left out;
+  Markdown or HTML table with a CSV twin stands for the same table and is left out;
 - other text (Markdown, LIGGGHTS decks and data): the text, without lines
   that report wall times;
 - PNG: the pixels (savefig metadata may differ), except plots whose axis is
@@ -140,7 +140,7 @@ def _compared(path: Path, name: str) -> bool:
         return False
     if path.name in VOLATILE_FILES | MACHINE_FILES:
         return False
-    return not (path.suffix == ".md" and path.with_suffix(".csv").exists())
+    return not (path.suffix in (".md", ".html") and path.with_suffix(".csv").exists())
 
 
 def renamed(prints: dict[str, str], renames: list[str]) -> dict[str, str]:

@@ -3,7 +3,8 @@
 # no workflow edits are needed. The defaults fit any node of 2 or more CPUs;
 # the lines marked "change:" are where a larger cluster is used. Any of them
 # can also be given on the command line, e.g.
-#   --set-resources simulate:tasks=16 simulate_with_final_state:tasks=16 --set-threads train=16
+#   --set-resources simulate:tasks=16 simulate_with_final_state:tasks=16 \
+#   --set-threads search=16 train=16
 executor: slurm
 jobs: 100              # jobs queued or running at once
 latency-wait: 60       # s a finished job's outputs may take to appear on the shared file system
@@ -39,6 +40,7 @@ set-resources:
   simulate_with_final_state: *simulate   # the runs the sample figures show: the same
 
 set-threads:
-  # CPUs of each Random Forest search (the plugin asks Slurm for as many per task).
-  # change: up to a node's cores.
+  # CPUs of each Random Forest search and model (the plugin asks Slurm for as many
+  # per task). change: up to a node's cores.
+  search: 2
   train: 2

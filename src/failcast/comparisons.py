@@ -117,9 +117,9 @@ def failure_definitions(
     Per definition: test-set R² (mean ± std over the repeated splits, random and
     grouped), the median and smallest per-run verification R² until failure
     (a forest refitted on all training rows), and ``stop_dependence``.  The
-    forests take the best parameters of the ``paper`` time-to-failure model of
-    each protocol.
+    forests take the best parameters of the ``paper`` time-to-failure search.
     """
+    params = learning.best_params(models, TTF)
     rows = []
     for definition, meaning in FAILURE_DEFINITIONS.items():
         train_all, verify_all = (
@@ -136,14 +136,13 @@ def failure_definitions(
             }
             train = learning.learning_rows(train_all, TTF, FEATURES, rows_choice)
             for protocol in learning.PROTOCOLS:
-                params = learning.best_params(models, TTF, protocol)
                 scores, _ = learning.repeated_split_scores(
                     train, TTF, protocol, params, FEATURES, settings
                 )
                 row[f"test R² ({protocol})"] = _mean_std_text(scores.r2)
                 row[f"test_r2_{protocol}_mean"] = float(scores.r2.mean())
             forest = learning.fitted(
-                learning.best_params(models, TTF, "random"),
+                params,
                 train,
                 FEATURES,
                 TTF,
@@ -324,12 +323,12 @@ def transfer(
 ) -> pd.DataFrame:
     """Test-set, leave-one-rock-out and verification R² of each transfer variant and
     target, dimensionless targets also in absolute units.  Every forest takes the
-    best parameters of the grouped search of the absolute target's ``paper`` model."""
+    best parameters of the search of the absolute target's ``paper`` models."""
     rows = []
     for kind, targets in TARGET_KINDS.items():
         for target in targets:
             absolute_target = ABSOLUTE_OF.get(target, target)
-            params = learning.best_params(models, absolute_target, "grouped")
+            params = learning.best_params(models, absolute_target)
             train = learning.learning_rows(
                 learning.add_targets(training),
                 target,

@@ -289,15 +289,11 @@ def evaluate(
     outputs: dict,
 ) -> None:
     """The evaluation rule: predictions, per-run scores, their summary, the horizon
-    table and the test-set table with the baselines, into ``outputs``.  Each
-    protocol's forests take the best parameters the paper feature set's search
-    found for it (the held-out protocols the grouped search's)."""
+    table and the test-set table with the baselines, into ``outputs``.  The forests
+    take the best parameters the paper feature set's search found for the target."""
 
-    def chosen(protocol: str) -> list[Learner]:
-        params = {t: learning.best_params(models, t, protocol) for t in TARGETS}
-        return learners(feature_sets, params)
-
-    predicted = predictions(training, verification, chosen("grouped"), protocols, settings)
+    chosen = learners(feature_sets, {t: learning.best_params(models, t) for t in TARGETS})
+    predicted = predictions(training, verification, chosen, protocols, settings)
     write_parquet(predicted, outputs["predictions"])
     per_run = per_run_scores(predicted)
     where = "rows until failure, in MPa and ms"
@@ -319,7 +315,7 @@ def evaluate(
         "run's life (t / t_f): mean over the runs, and the worst run",
     )
     write_table(
-        test_set_scores(training, {p: chosen(p) for p in learning.PROTOCOLS}, settings),
+        test_set_scores(training, {p: chosen for p in learning.PROTOCOLS}, settings),
         outputs["test_set"],
         outputs["test_set_csv"],
         f"Test-set scores (the paper's Section 3.3) beside the baselines: mean ± std over "
@@ -356,7 +352,7 @@ def shift(
     predicting the shifted runs; per-run scores and the table against the shift."""
     from failcast.figures import shift_figure
 
-    params = {t: learning.best_params(models, t, "grouped") for t in TARGETS}
+    params = {t: learning.best_params(models, t) for t in TARGETS}
     predicted = predictions(
         training, shifted, learners(feature_sets, params), ["verification"], settings
     ).assign(protocol="shift")

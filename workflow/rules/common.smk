@@ -20,6 +20,7 @@ from failcast import digests, engine, startup, study
 from failcast.validation import size_effect, tradeoff
 from failcast.calibration import KNOBS
 from failcast.calibration import STUDY_REPORT as CALIBRATION_REPORT
+from failcast.learning.settings import SEARCH_KEYS
 from failcast.quantities import FEATURE_SETS, PROTOCOLS, TARGETS
 
 
@@ -184,6 +185,11 @@ def rock_config(wildcards):
 
 def learning_settings():
     return configuration.normalised(config["learning"])
+
+
+def search_settings():
+    """Only what a grid search depends on, so that other learning edits keep the searches."""
+    return {key: learning_settings()[key] for key in SEARCH_KEYS}
 
 
 def rock_descriptor_settings():

@@ -1,7 +1,8 @@
 # Random Forests per feature set, target and protocol (the paper's random split,
-# and a split grouped by run), both protocols at the point of one grid search; SHAP; the verification runs; every score beside the
-# baselines without pseudo-AE; and, for `snakemake compare`, the tables that compare
-# feature sets, failure definitions, cross-rock transfer and kinds of cross validation.
+# and a split grouped by run), both protocols at the point of one grid search;
+# SHAP; the verification runs; every score beside the baselines without pseudo-AE;
+# and, for `snakemake compare`, the tables that compare feature sets, failure
+# definitions, cross-rock transfer and kinds of cross validation.
 
 
 rule search:
@@ -15,7 +16,7 @@ rule search:
         "benchmarks/search/{design}/{features}/{target}.tsv"
     threads: 2
     params:
-        learning=learning_settings(),
+        search=search_settings(),
     script:
         "../scripts/search.py"
 

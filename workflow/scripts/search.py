@@ -10,7 +10,7 @@ from failcast.outputs import log_written, read_parquet
 search = learning.search_model(
     read_parquet(snakemake.input.dataset),
     snakemake.wildcards.target,
-    learning.LearningSettings(**snakemake.params.learning, n_jobs=snakemake.threads),
+    learning.LearningSettings(**snakemake.params.search, n_jobs=snakemake.threads),
     feature_set=snakemake.wildcards.features,
 )
 learning.save_search(search, snakemake.output.search)

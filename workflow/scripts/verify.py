@@ -17,7 +17,7 @@ tables.write_table(
     per_run,
     snakemake.output.table,
     snakemake.output.csv,
-    f"Verification runs, run by run: {trained_on} (each protocol's best parameters)",
+    f"Verification runs, run by run: {trained_on} (the grid search's best parameters)",
     snakemake.output.html,
 )
 tables.write_table(

@@ -95,8 +95,10 @@ def _grid(args) -> dict:
         candidate = json.loads(args.candidate)
     except json.JSONDecodeError as error:
         raise ValueError(f"--candidate is not JSON: {error}") from None
-    if not isinstance(candidate, dict):
-        raise ValueError("--candidate must be a JSON object of parameter -> values")
+    if not isinstance(candidate, dict) or not all(
+        isinstance(values, list) and values for values in candidate.values()
+    ):
+        raise ValueError("--candidate must be a JSON object of parameter -> non-empty list")
     LearningSettings(grid=candidate)  # an unknown parameter is refused here, in one line
     return grid_benchmark(
         args.folder, args.dataset, settings, candidate, tuple(args.features or FEATURE_SETS)

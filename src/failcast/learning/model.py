@@ -111,7 +111,7 @@ def train_and_score(
     df = learning_rows(train_df, target, features, settings.rows)
     if search is None:
         search = search_model(train_df, target, settings, feature_set)
-    search.check_serves(target, feature_set, settings, len(df))
+    search.check_serves(df, target, feature_set, settings)
     grid = search.result
     params = grid.best_params
     folds = {kind: cv_folds(df, kind, settings) for kind in CV_KINDS}

@@ -3,7 +3,7 @@ of a (feature set, target) that both protocols' models take."""
 
 from __future__ import annotations
 
-import dataclasses
+import hashlib
 from dataclasses import dataclass
 
 import joblib
@@ -13,7 +13,7 @@ from sklearn.model_selection import ParameterGrid
 
 from failcast.learning.forests import fold_scores, predictions_as_forest_grows, tree_count
 from failcast.learning.rows import cv_folds, feature_list, learning_rows
-from failcast.learning.settings import SEARCH_FOLDS, LearningSettings
+from failcast.learning.settings import SEARCH_FOLDS, SEARCH_KEYS, LearningSettings
 from failcast.quantities import DEFAULT_FEATURE_SET
 
 
@@ -77,23 +77,41 @@ class ModelSearch:
 
     target: str
     feature_set: str
-    settings: LearningSettings
+    made_with: dict  # the settings a search depends on (``search_settings``)
     rows: int
+    rows_digest: str  # of the rows' runs, features and target, in order
     result: GridSearch
 
-    def check_serves(self, target: str, feature_set: str, settings: LearningSettings, rows: int):
-        """Refuse, in one line, a model whose rows or settings are not the search's own."""
-        made_for = (self.target, self.feature_set, self.rows, _without_jobs(self.settings))
-        if made_for != (target, feature_set, rows, _without_jobs(settings)):
-            raise ValueError(
-                f"the grid search of {self.feature_set}/{self.target} ({self.rows} rows) was "
-                f"made with other rows or settings than the {feature_set}/{target} model's "
-                f"({rows} rows); rerun the search"
-            )
+    def check_serves(self, df: pd.DataFrame, target: str, feature_set: str, settings):
+        """Refuse, in one line, a model whose learning rows ``df`` or whose search
+        settings are not the search's own: its out-of-fold predictions are by row."""
+        if (target, feature_set) != (self.target, self.feature_set):
+            problem = f"the {feature_set}/{target} model"
+        elif search_settings(settings) != self.made_with:
+            problem = "other search settings"
+        elif (len(df), rows_digest(df, feature_list(feature_set), target)) != (
+            self.rows,
+            self.rows_digest,
+        ):
+            problem = f"other rows ({len(df)})"
+        else:
+            return
+        raise ValueError(
+            f"the grid search of {self.feature_set}/{self.target} ({self.rows} rows) does "
+            f"not serve {problem}; rerun the search"
+        )
 
 
-def _without_jobs(settings: LearningSettings) -> LearningSettings:
-    return dataclasses.replace(settings, n_jobs=1)
+def search_settings(settings: LearningSettings) -> dict:
+    """What a search depends on besides its rows (``SEARCH_KEYS``), the grid as its points."""
+    chosen = {key: getattr(settings, key) for key in SEARCH_KEYS}
+    return {**chosen, "grid": list(ParameterGrid(settings.grid))}
+
+
+def rows_digest(df: pd.DataFrame, features, target: str) -> str:
+    """SHA-256 of the rows' runs, features and target, in their order."""
+    columns = df[["run", *features, target]]
+    return hashlib.sha256(pd.util.hash_pandas_object(columns, index=False).to_numpy()).hexdigest()
 
 
 def search_model(
@@ -110,7 +128,8 @@ def search_model(
     return ModelSearch(
         target=target,
         feature_set=feature_set,
-        settings=settings,
+        made_with=search_settings(settings),
         rows=len(df),
+        rows_digest=rows_digest(df, features, target),
         result=grid_search(df, target, features, folds, settings),
     )

@@ -15,6 +15,8 @@ CV_KINDS = ("kfold_shuffled", "kfold_unshuffled", "group_kfold")
 # the cross validation of the one grid search that serves both protocols: folds
 # grouped by run, as the verification runs are runs the forest has never seen
 SEARCH_FOLDS = "group_kfold"
+# the config's learning keys a grid search depends on besides its rows
+SEARCH_KEYS = ("folds", "seed", "rows", "grid")
 
 
 def _learning_default(key: str):

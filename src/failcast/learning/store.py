@@ -28,18 +28,22 @@ def _load(path, kind: type):
 
 
 def save_model(model: TrainedModel, path) -> Path:
+    """Write a trained model atomically."""
     return _save(model, path)
 
 
 def load_model(path) -> TrainedModel:
+    """A trained model; anything else at ``path`` is refused."""
     return _load(path, TrainedModel)
 
 
 def save_search(search: ModelSearch, path) -> Path:
+    """Write a grid search atomically."""
     return _save(search, path)
 
 
 def load_search(path) -> ModelSearch:
+    """A grid search; anything else at ``path`` is refused."""
     return _load(path, ModelSearch)
 
 
@@ -48,9 +52,10 @@ def load_models(paths) -> list:
     return model_list([load_model(path) for path in paths])
 
 
-def best_params(models, target: str, protocol: str, feature_set: str = DEFAULT_FEATURE_SET) -> dict:
-    """The search's best parameters of one model among ``models``."""
+def best_params(models, target: str, feature_set: str = DEFAULT_FEATURE_SET) -> dict:
+    """The best parameters of the search of (``feature_set``, ``target``), which the
+    models of both protocols among ``models`` take."""
     for model in model_list(models):
-        if (model.target, model.protocol, model.feature_set) == (target, protocol, feature_set):
+        if (model.target, model.feature_set) == (target, feature_set):
             return dict(model.best_params)
-    raise ValueError(f"no {feature_set!r} model of {target!r} under {protocol!r} among those given")
+    raise ValueError(f"no {feature_set!r} model of {target!r} among those given")
