@@ -240,3 +240,29 @@ def test_the_grid_benchmark_finds_the_config_grid_s_point_only_in_a_grid_that_ho
             assert (row["config grid CV R²"] == row["candidate CV R²"]) is same
         assert len(report["protocols"]) == len(TARGETS)
         assert (tmp_path / str(same) / "searches.md").read_text().startswith("| features")
+
+
+@pytest.mark.parametrize(
+    "candidate, named",
+    [
+        ('{"max_depth": 10}', "learning.grid.max_depth: 10 is not of type 'array'"),
+        ('{"n_estimators": [0]}', "learning.grid.n_estimators[0]: 0 is less than the minimum"),
+        ('{"depth": [1]}', "learning.grid.depth: unknown key; did you mean 'max_depth'?"),
+        ("x", "--candidate is not JSON"),
+    ],
+)
+def test_a_malformed_candidate_grid_is_refused_in_one_line_before_any_search(
+    tmp_path, capsys, candidate, named
+):
+    from failcast.bench import main
+
+    dataset = tmp_path / "training.parquet"
+    dataset.write_bytes(b"never read")
+    folder = tmp_path / "report"
+    assert (
+        main(["grid", "--candidate", candidate, "--dataset", str(dataset), "--folder", str(folder)])
+        == 1
+    )
+    error = capsys.readouterr().err
+    assert error.startswith("failcast-bench: ") and named in error and error.count("\n") == 1
+    assert not folder.exists()

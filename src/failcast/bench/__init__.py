@@ -39,6 +39,7 @@ from failcast.bench.starts import starts_benchmark
 from failcast.learning.settings import LearningSettings
 from failcast.packers import PACKERS
 from failcast.quantities import FEATURE_SETS
+from failcast.schema import schema_problem
 from failcast.startup import check_command_checkout, user_errors
 
 
@@ -89,17 +90,16 @@ def _contention(args) -> dict:
 
 
 def _grid(args) -> dict:
-    learning = configuration.load(args.config)["learning"]
-    settings = LearningSettings(**configuration.normalised(learning), n_jobs=2)
+    config = configuration.load(args.config)
+    settings = LearningSettings(**configuration.normalised(config["learning"]), n_jobs=2)
     try:
         candidate = json.loads(args.candidate)
     except json.JSONDecodeError as error:
         raise ValueError(f"--candidate is not JSON: {error}") from None
-    if not isinstance(candidate, dict) or not all(
-        isinstance(values, list) and values for values in candidate.values()
-    ):
-        raise ValueError("--candidate must be a JSON object of parameter -> non-empty list")
-    LearningSettings(grid=candidate)  # an unknown parameter is refused here, in one line
+    # the schema's learning.grid says what a grid may hold, before any search runs
+    problem = schema_problem({**config, "learning": {**config["learning"], "grid": candidate}})
+    if problem:
+        raise ValueError(f"--candidate: {problem}")
     return grid_benchmark(
         args.folder, args.dataset, settings, candidate, tuple(args.features or FEATURE_SETS)
     )
