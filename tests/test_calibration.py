@@ -16,6 +16,7 @@ from failcast.calibration import (
     Targets,
     calibrate,
     next_micro,
+    voigt_poisson,
 )
 from failcast.simulation import pack_sample, run_compression
 from small_rock import SMALL_CYLINDER, SMALL_LOADING, SMALL_ROCK
@@ -167,8 +168,12 @@ def test_closest_mode_settles_at_the_bound_and_records_the_miss(reference, tmp_p
     assert report["unreachable"]["poisson_ratio"] < 0.49
 
 
-def test_poissons_ratio_grows_with_the_stiffness_ratio(reference, tmp_path):
-    # softer shear springs (k_n/k_s up) let the sample bulge more
+def test_poissons_ratio_grows_with_the_stiffness_ratio_in_the_voigt_estimate_s_shape(
+    reference, tmp_path
+):
+    # softer shear springs (k_n/k_s up) let the sample bulge more, and by the
+    # uniform-strain estimate's shape (1 - l)/(4 + l), l = k_s/k_n, which the
+    # calibration's laws take: its level moves far less than Poisson's ratio itself
     ratios = [SMALL_ROCK.stiffness_ratio, 4.0, 7.0]
     poisson = [reference["poisson_ratio"]] + [
         run_compression(
@@ -180,3 +185,5 @@ def test_poissons_ratio_grows_with_the_stiffness_ratio(reference, tmp_path):
         for ratio in ratios[1:]
     ]
     assert poisson[0] < poisson[1] < poisson[2], dict(zip(ratios, poisson))
+    level = [nu / voigt_poisson(ratio) for nu, ratio in zip(poisson, ratios)]
+    assert abs(math.log(level[2] / level[0])) < 0.3 * math.log(poisson[2] / poisson[0]), level

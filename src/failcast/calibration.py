@@ -1,22 +1,25 @@
 """Automatic calibration of a rock's micro-parameters to laboratory E, UCS and Poisson's ratio.
 
-The paper's method, automated and made quasi-Newton.  Three knobs steer three
-properties:
+The paper's method, automated.  Three knobs steer three properties:
 
     E_b -> E,   c_b -> UCS,   stiffness_ratio -> Poisson's ratio,
 
 and the scaling laws of a bonded-particle model at a fixed packing say most of
 how: every stiffness (bonds, contacts, platens) scales with E_b, so E is
-proportional to E_b; every strength scales with c_b, so UCS is proportional
-to c_b; cohesion leaves E alone.  The stiffness ratio k_n/k_s = E_b/G_b moves
-all three (softer shear springs let the sample bulge more, and lower E and
-UCS by a little), by amounts ``RATIO_SENSITIVITY`` states, as measured on
-rock 1.  In logarithms of the knobs and of E and UCS (Poisson's ratio as it
-is) these laws are a matrix of sensitivities; each iteration runs one
-compression, solves that linear model for the step to the targets, and then
-corrects the matrix by the step it saw (Broyden's update), so the laws fitted
-on the first run carry the second, and two runs the third.  No knob moves by
-more than a factor ``MAX_STEP`` at once.
+proportional to E_b and Poisson's ratio does not move with it; every strength
+scales with c_b, so UCS is proportional to c_b; cohesion leaves E alone.  What
+is left depends on the stiffness ratio k_n/k_s = E_b/G_b alone: E/E_b, UCS/c_b
+and Poisson's ratio.  Softer shear springs let the sample bulge more, and lower
+E and UCS by a little.  Poisson's ratio follows the shape of the uniform-strain
+(Voigt) estimate of a random packing, (1 - l)/(4 + l) with l = k_s/k_n, at a
+level of its own; the three are power laws in the ratio through the last run,
+with slopes ``RATIO_SENSITIVITY`` until two runs of different ratios measure
+them.  So each iteration sets the ratio for the target Poisson's ratio first,
+then E_b and c_b for E and UCS at that ratio, and once Poisson's ratio is met
+the ratio stays, and E_b and c_b scale exactly.  That matters beyond speed:
+at a fixed packing, UCS moves by a few per cent with the ratio in ways no
+smooth law follows, but not with E_b and c_b.  No knob moves by more than a
+factor ``MAX_STEP`` at once.
 
 Tied to nu_b as for an isotropic solid, 2(1 + nu_b), the stiffness ratio
 cannot pass 3 (nu_b < 0.5), which left three of the paper's rocks below their
@@ -48,6 +51,7 @@ from pathlib import Path
 from typing import TextIO
 
 import numpy as np
+from scipy.optimize import brentq
 
 from failcast import engine
 from failcast.atomic import write_text
@@ -59,13 +63,16 @@ from failcast.simulation import pack_sample, run_compression
 
 # property in the run summary -> the micro-parameter that steers it
 KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "stiffness_ratio"}
-# k_n/k_s: from shear springs as stiff as the normal ones to ten times softer
-STIFFNESS_RATIO_BOUNDS = (1.0, 10.0)
-# d log E, d log UCS and d (Poisson's ratio) per d log(stiffness ratio), before a
-# run says otherwise: rock 1's study sample at the paper's micro-parameters, ratio
-# 2.5 against 5 (E 13.66 -> 11.01 GPa, UCS 65.65 -> 55.41 MPa, nu 0.174 -> 0.247;
-# docs/workflow.md, "Calibration")
-RATIO_SENSITIVITY = (-0.31, -0.24, 0.105)
+# k_n/k_s: from shear springs a little softer than the normal ones to ten times
+# softer (at 1 the Voigt estimate of Poisson's ratio is 0, and the laws divide by it)
+STIFFNESS_RATIO_BOUNDS = (1.1, 10.0)
+# d log(E/E_b), d log(UCS/c_b) and d log(Poisson's ratio / its Voigt estimate) per
+# d log(stiffness ratio), before two runs measure them: rock 1's study sample at the
+# config's micro-parameters, ratio 2.5 against 10 (E 13.66 -> 9.043 GPa, UCS
+# 63.13 -> 45.84 MPa, Poisson's ratio 0.174 -> 0.305; docs/workflow.md, "Calibration")
+RATIO_SENSITIVITY = (-0.30, -0.23, 0.06)
+# two runs whose ratios differ by less (in log) measure no slope: the prior stays
+RATIO_SPAN = 0.01
 MAX_STEP = 3.0  # largest factor a knob moves by in one iteration
 
 
@@ -106,62 +113,90 @@ class Targets:
         return {name: miss for name, miss in missed.items() if miss is not None}
 
 
-def prior_sensitivities() -> np.ndarray:
-    """The scaling laws as a matrix: rows log E, log UCS, Poisson's ratio; columns
-    log E_b, log c_b, log stiffness ratio."""
-    return np.array(
-        [
-            [1.0, 0.0, RATIO_SENSITIVITY[0]],
-            [0.0, 1.0, RATIO_SENSITIVITY[1]],
-            [0.0, 0.0, RATIO_SENSITIVITY[2]],
+def voigt_poisson(stiffness_ratio: float) -> float:
+    """Poisson's ratio of a random packing of bonded spheres under uniform strain,
+    (1 - l)/(4 + l) with l = k_s/k_n = 1/stiffness_ratio: the shape, not the level,
+    of how the ratio sets Poisson's ratio."""
+    return (stiffness_ratio - 1) / (4 * stiffness_ratio + 1)
+
+
+@dataclass(frozen=True)
+class _RatioLaws:
+    """E/E_b, UCS/c_b and Poisson's ratio over the Voigt estimate as functions of
+    the stiffness ratio, through the last run: power laws in the ratio, with the
+    slopes of the last two runs of different ratios, or the prior ones."""
+
+    ratio: float  # the last run's
+    youngs_per_e_b: float
+    ucs_per_c_b: float
+    poisson_over_voigt: float
+    slopes: tuple[float, float, float]  # d log of each per d log ratio
+
+    @classmethod
+    def through(cls, runs: list[tuple[MicroParameters, dict]]) -> _RatioLaws:
+        def point(micro: MicroParameters, summary: dict) -> np.ndarray:
+            return np.array(
+                [
+                    summary["youngs_modulus"] / micro.E_b,
+                    summary["ucs"] / micro.c_b,
+                    summary["poisson_ratio"] / voigt_poisson(micro.stiffness_ratio),
+                ]
+            )
+
+        micro, summary = runs[-1]
+        last = point(micro, summary)
+        slopes = RATIO_SENSITIVITY
+        for earlier, seen in reversed(runs[:-1]):
+            span = np.log(micro.stiffness_ratio / earlier.stiffness_ratio)
+            if abs(span) > RATIO_SPAN:
+                slopes = tuple(map(float, np.log(last / point(earlier, seen)) / span))
+                break
+        return cls(micro.stiffness_ratio, *map(float, last), slopes)
+
+    def at(self, ratio: float) -> np.ndarray:
+        """E/E_b, UCS/c_b and Poisson's ratio at ``ratio``."""
+        scale = (ratio / self.ratio) ** np.array(self.slopes)
+        youngs, ucs, over_voigt = scale * [
+            self.youngs_per_e_b,
+            self.ucs_per_c_b,
+            self.poisson_over_voigt,
         ]
-    )
+        return np.array([youngs, ucs, over_voigt * voigt_poisson(ratio)])
 
+    def ratio_for(self, poisson_ratio: float) -> float:
+        """The stiffness ratio these laws give ``poisson_ratio`` at, within the bounds."""
+        low, high = np.log(STIFFNESS_RATIO_BOUNDS)
 
-def _knobs(micro: MicroParameters) -> np.ndarray:
-    return np.log([getattr(micro, knob) for knob in KNOBS.values()])
+        def miss(log_ratio: float) -> float:
+            return float(self.at(np.exp(log_ratio))[2] - poisson_ratio)
 
-
-def _properties(summary: dict) -> np.ndarray:
-    return np.array(
-        [np.log(summary["youngs_modulus"]), np.log(summary["ucs"]), summary["poisson_ratio"]]
-    )
-
-
-def sensitivities(runs: list[tuple[MicroParameters, dict]]) -> np.ndarray:
-    """The scaling laws corrected by every step between consecutive runs (Broyden)."""
-    matrix = prior_sensitivities()
-    for (before, seen), (after, now) in zip(runs, runs[1:]):
-        step = _knobs(after) - _knobs(before)
-        if step @ step > 0:
-            change = _properties(now) - _properties(seen)
-            matrix += np.outer(change - matrix @ step, step) / (step @ step)
-    return matrix
+        if miss(low) * miss(high) > 0:  # no root between the bounds: the nearer bound
+            return float(np.exp(min((low, high), key=lambda x: abs(miss(x)))))
+        return float(np.exp(brentq(miss, low, high, xtol=1e-12)))
 
 
 def next_micro(runs: list[tuple[MicroParameters, dict]], targets: Targets) -> MicroParameters:
     """The next iteration's parameters from the runs so far (micro-parameters and
-    their run summaries, in order): the step the corrected scaling laws say reaches
-    the targets, each knob by at most a factor ``MAX_STEP``, the stiffness ratio
-    within its bounds (then E_b and c_b make up for where it stopped), and held
-    while Poisson's ratio is met."""
+    their run summaries, in order): the stiffness ratio whose Poisson's ratio the
+    laws through the last run give the target (held while the target is met), then
+    E_b and c_b that give E and UCS at that ratio; each knob moves by at most a
+    factor ``MAX_STEP``, the ratio within its bounds."""
     micro, summary = runs[-1]
-    matrix = sensitivities(runs)
-    wanted = np.array([np.log(targets.youngs_modulus), np.log(targets.ucs), targets.poisson_ratio])
-    miss = wanted - _properties(summary)
-    knobs = _knobs(micro)
-    if targets.miss("poisson_ratio", summary["poisson_ratio"]) is None:
-        ratio_step = 0.0
-    else:
-        ratio_step = float(np.linalg.lstsq(matrix, miss, rcond=None)[0][2])
-    low, high = np.log(STIFFNESS_RATIO_BOUNDS)
-    ratio_step = float(np.clip(knobs[2] + ratio_step, low, high) - knobs[2])
-    ratio_step = float(np.clip(ratio_step, -np.log(MAX_STEP), np.log(MAX_STEP)))
-    # E_b and c_b for the ratio's step: the upper rows of the linear model
-    rest = np.linalg.lstsq(matrix[:2, :2], miss[:2] - matrix[:2, 2] * ratio_step, rcond=None)[0]
-    steps = np.clip([*rest, ratio_step], -np.log(MAX_STEP), np.log(MAX_STEP))
-    values = np.exp(knobs + steps)
-    return dataclasses.replace(micro, **dict(zip(KNOBS.values(), map(float, values))))
+    laws = _RatioLaws.through(runs)
+    ratio = micro.stiffness_ratio
+    if targets.miss("poisson_ratio", summary["poisson_ratio"]) is not None:
+        ratio = _within_step(ratio, laws.ratio_for(targets.poisson_ratio))
+    youngs_per_e_b, ucs_per_c_b, _ = laws.at(ratio)
+    return dataclasses.replace(
+        micro,
+        E_b=_within_step(micro.E_b, targets.youngs_modulus / youngs_per_e_b),
+        c_b=_within_step(micro.c_b, targets.ucs / ucs_per_c_b),
+        stiffness_ratio=ratio,
+    )
+
+
+def _within_step(now: float, wanted: float) -> float:
+    return float(np.clip(wanted, now / MAX_STEP, now * MAX_STEP))
 
 
 def calibrate(
