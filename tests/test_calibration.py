@@ -155,6 +155,14 @@ def test_a_met_poisson_ratio_holds_the_stiffness_ratio_and_e_b_and_c_b_scale():
     assert following.nu_b == SMALL_ROCK.nu_b  # only the contact model's now
 
 
+def test_a_starting_stiffness_ratio_outside_the_bounds_is_refused_before_any_run(tmp_path):
+    start = dataclasses.replace(SMALL_ROCK, stiffness_ratio=1.0)
+    targets = Targets(youngs_modulus=20e9, ucs=100e6, poisson_ratio=0.25)
+    with pytest.raises(CalibrationError, match="starting stiffness ratio 1 is outside"):
+        calibrate(tmp_path, SMALL_CYLINDER, start, SMALL_LOADING, targets)
+    assert not any(tmp_path.iterdir())  # nothing packed, nothing run
+
+
 def test_closest_mode_settles_at_the_bound_and_records_the_miss(reference, tmp_path):
     targets = Targets(
         youngs_modulus=reference["youngs_modulus"],

@@ -5,21 +5,15 @@ The paper's method, automated.  Three knobs steer three properties:
     E_b -> E,   c_b -> UCS,   stiffness_ratio -> Poisson's ratio,
 
 and the scaling laws of a bonded-particle model at a fixed packing say most of
-how: every stiffness (bonds, contacts, platens) scales with E_b, so E is
-proportional to E_b and Poisson's ratio does not move with it; every strength
-scales with c_b, so UCS is proportional to c_b; cohesion leaves E alone.  What
-is left depends on the stiffness ratio k_n/k_s = E_b/G_b alone: E/E_b, UCS/c_b
-and Poisson's ratio.  Softer shear springs let the sample bulge more, and lower
-E and UCS by a little.  Poisson's ratio follows the shape of the uniform-strain
-(Voigt) estimate of a random packing, (1 - l)/(4 + l) with l = k_s/k_n, at a
-level of its own; the three are power laws in the ratio through the last run,
-with slopes ``RATIO_SENSITIVITY`` until two runs of different ratios measure
-them.  So each iteration sets the ratio for the target Poisson's ratio first,
-then E_b and c_b for E and UCS at that ratio, and once Poisson's ratio is met
-the ratio stays, and E_b and c_b scale exactly.  That matters beyond speed:
-at a fixed packing, UCS moves by a few per cent with the ratio in ways no
-smooth law follows, but not with E_b and c_b.  No knob moves by more than a
-factor ``MAX_STEP`` at once.
+how: every stiffness scales with E_b, so E is proportional to E_b and Poisson's
+ratio does not move with it; every strength scales with c_b, so UCS is
+proportional to c_b.  E/E_b, UCS/c_b and Poisson's ratio then depend on the
+stiffness ratio k_n/k_s alone (``_RatioLaws``).  So each iteration sets the
+ratio for the target Poisson's ratio first, then E_b and c_b for E and UCS at
+that ratio; once Poisson's ratio is met the ratio stays, and E_b and c_b scale
+exactly.  That matters beyond speed: at a fixed packing UCS moves by a few per
+cent with the ratio in ways no smooth law follows, but not with E_b and c_b.
+No knob moves by more than a factor ``MAX_STEP`` at once.
 
 Tied to nu_b as for an isotropic solid, 2(1 + nu_b), the stiffness ratio
 cannot pass 3 (nu_b < 0.5), which left three of the paper's rocks below their
@@ -63,13 +57,11 @@ from failcast.simulation import pack_sample, run_compression
 
 # property in the run summary -> the micro-parameter that steers it
 KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "stiffness_ratio"}
-# k_n/k_s: from shear springs a little softer than the normal ones to ten times
-# softer (at 1 the Voigt estimate of Poisson's ratio is 0, and the laws divide by it)
+# k_n/k_s, shear springs softer than normal ones (at 1 the Voigt estimate is 0)
 STIFFNESS_RATIO_BOUNDS = (1.1, 10.0)
-# d log(E/E_b), d log(UCS/c_b) and d log(Poisson's ratio / its Voigt estimate) per
-# d log(stiffness ratio), before two runs measure them: rock 1's study sample at the
-# config's micro-parameters, ratio 2.5 against 10 (E 13.66 -> 9.043 GPa, UCS
-# 63.13 -> 45.84 MPa, Poisson's ratio 0.174 -> 0.305; docs/workflow.md, "Calibration")
+# d log(E/E_b, UCS/c_b, Poisson's ratio / Voigt) / d log(ratio) until two runs measure
+# them: rock 1's sample at the config's micro-parameters, ratio 2.5 against 10
+# (docs/workflow.md, "Calibration")
 RATIO_SENSITIVITY = (-0.30, -0.23, 0.06)
 # two runs whose ratios differ by less (in log) measure no slope: the prior stays
 RATIO_SPAN = 0.01
@@ -122,9 +114,10 @@ def voigt_poisson(stiffness_ratio: float) -> float:
 
 @dataclass(frozen=True)
 class _RatioLaws:
-    """E/E_b, UCS/c_b and Poisson's ratio over the Voigt estimate as functions of
-    the stiffness ratio, through the last run: power laws in the ratio, with the
-    slopes of the last two runs of different ratios, or the prior ones."""
+    """E/E_b, UCS/c_b and Poisson's ratio over its uniform-strain (Voigt) estimate
+    as functions of the stiffness ratio: power laws through the last run, with the
+    slopes of the last two runs of different ratios, else ``RATIO_SENSITIVITY``.
+    Softer shear springs let the sample bulge more, and lower E and UCS a little."""
 
     ratio: float  # the last run's
     youngs_per_e_b: float
@@ -250,8 +243,15 @@ def calibrate(
     Raises
     ------
     CalibrationError
-        The targets were not met within ``max_runs``, or a knob hit its bound.
+        The targets were not met within ``max_runs``, a knob hit its bound, or the
+        starting stiffness ratio is outside ``STIFFNESS_RATIO_BOUNDS``.
     """
+    low, high = STIFFNESS_RATIO_BOUNDS
+    if not low <= start.stiffness_ratio <= high:
+        raise CalibrationError(
+            f"the starting stiffness ratio {start.stiffness_ratio:g} is outside the "
+            f"calibration's bounds {low:g}-{high:g}"
+        )
     folder = Path(folder)
     binary = Path(binary) if binary else engine.binary_path()
     if sample_file is None:
