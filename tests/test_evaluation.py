@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -132,3 +134,43 @@ def test_the_time_to_failure_error_is_taken_by_quarter_of_the_run_s_life():
     assert table["0-25 % mean"] == pytest.approx(0.125)
     assert table["25-50 % mean"] == pytest.approx(0.125)
     assert table["50-75 % mean"] == pytest.approx(0.0)
+
+
+def test_the_evaluation_takes_the_models_own_forests_and_scores_to_the_bit():
+    """The paper forest under a model's protocol is that model: its test-set scores
+    and its refitted forest are taken, not fitted again, and equal a fresh fit."""
+    from test_learning import TINY, synthetic_runs
+
+    training = synthetic_runs().assign(kind="training")
+    verification = synthetic_runs(4, seed=1, split="verification").assign(kind="verification")
+    settings = dataclasses.replace(TINY, rows="until_failure")
+    models = [
+        model
+        for target in learning.TARGETS
+        for model in learning.train_protocols(
+            training, target, learning.PROTOCOLS, settings
+        ).values()
+    ]
+    params = {target: learning.best_params(models, target) for target in learning.TARGETS}
+    chosen = evaluation.learners(["paper"], params)
+    by_protocol = {protocol: chosen for protocol in learning.PROTOCOLS}
+    pd.testing.assert_frame_equal(
+        evaluation.test_set_scores(training, by_protocol, settings, models),
+        evaluation.test_set_scores(training, by_protocol, settings),
+        check_exact=True,
+    )
+    pd.testing.assert_frame_equal(
+        evaluation.predictions(training, verification, chosen, ["verification"], settings, models),
+        evaluation.predictions(training, verification, chosen, ["verification"], settings),
+        check_exact=True,
+    )
+    train = evaluation.evaluation_rows(training)
+    paper = [learner for learner in chosen if learner.name == "paper forest"]
+    found = [evaluation.own_model(models, p, train, settings, "grouped") for p in paper]
+    grouped = [m for m in models if m.protocol == "grouped"]
+    assert len(found) == len(grouped) == 2 and all(f is g for f, g in zip(found, grouped))
+    baseline = next(learner for learner in chosen if learner.name == "strain forest")
+    assert evaluation.own_model(models, baseline, train, settings) is None
+    other_seed = dataclasses.replace(settings, seed=1)
+    assert evaluation.own_model(models, paper[0], train, other_seed) is None
+    assert evaluation.own_model(models, paper[0], train.iloc[:-1], settings) is None

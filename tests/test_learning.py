@@ -288,6 +288,33 @@ def test_both_protocols_take_the_point_and_grouped_folds_of_one_search(data, mod
             assert given.interval_halfwidth == model.interval_halfwidth
 
 
+def test_one_job_s_two_protocols_equal_two_jobs_to_the_bit(data, models):
+    """The train rule makes both protocols' models in one job, sharing the refit, the
+    cross validation and the intervals; each equals the model made alone."""
+    for target in learning.TARGETS:
+        together = learning.train_protocols(data, target, learning.PROTOCOLS, TINY)
+        assert list(together) == list(learning.PROTOCOLS)
+        for protocol, model in together.items():
+            alone = models[target][protocol]
+            assert model.protocol == protocol and model.best_params == alone.best_params
+            pd.testing.assert_frame_equal(model.test_scores, alone.test_scores)
+            pd.testing.assert_frame_equal(model.holdout, alone.holdout)
+            for kind in learning.CV_KINDS:
+                for metric in learning.METRICS:
+                    np.testing.assert_array_equal(
+                        model.cv_scores[kind][metric], alone.cv_scores[kind][metric]
+                    )
+            np.testing.assert_array_equal(
+                model.estimator.predict(data[FEATURES]), alone.estimator.predict(data[FEATURES])
+            )
+            assert (model.interval_halfwidth, model.scaled_interval_halfwidth) == (
+                alone.interval_halfwidth,
+                alone.scaled_interval_halfwidth,
+            )
+        random, grouped = together.values()
+        assert not random.test_scores.equals(grouped.test_scores)  # the splits differ
+
+
 def test_a_search_of_another_target_rows_or_settings_is_refused(data):
     """Its out-of-fold predictions are by row: rows of the same count but other
     values are refused as well as another target or grid."""

@@ -124,9 +124,19 @@ def protocol_splits(protocol: str, training: pd.DataFrame, folds: int) -> list:
 
 
 def _predicted_rows(
-    learner: Learner, fit_rows, rows, settings: learning.LearningSettings, protocol: str
+    learner: Learner,
+    fit_rows,
+    rows,
+    settings: learning.LearningSettings,
+    protocol: str,
+    model: learning.TrainedModel | None = None,
 ) -> pd.DataFrame:
-    predicted = learner.fit(fit_rows, settings.seed, settings.n_jobs).predict_rows(rows)
+    """``rows`` predicted by ``learner`` fitted on ``fit_rows``, or by ``model``'s own
+    forest when it is that fit (``own_model``)."""
+    if model is None:
+        predicted = learner.fit(fit_rows, settings.seed, settings.n_jobs).predict_rows(rows)
+    else:
+        predicted = model.predict(rows)
     scored_as = learner.scored_as
     return pd.DataFrame(
         {
@@ -146,6 +156,27 @@ def _predicted_rows(
     )
 
 
+def own_model(models, learner: Learner, train: pd.DataFrame, settings, protocol=None):
+    """The trained model among ``models`` that is ``learner`` fitted on ``train`` (the
+    evaluation's rows), under ``protocol`` when one is named, or None: the same
+    target, features and point, learnt from the same rows, split by the same seeds.
+    Its forest and its test-set scores are then the evaluation's to the bit, and are
+    not fitted again."""
+    same_splits = ("rows", "seed", "repeats", "test_fraction")
+    for model in learning.model_list(models):
+        if (
+            (model.target, model.features) == (learner.target, learner.features)
+            and protocol in (None, model.protocol)
+            and model.best_params == learner.params
+            and model.settings.rows == "until_failure"
+            and all(getattr(model.settings, k) == getattr(settings, k) for k in same_splits)
+            and model.train_runs == tuple(sorted(train["run"].astype(str).unique()))
+            and model.train_rows == len(train)
+        ):
+            return model
+    return None
+
+
 def evaluation_rows(frame: pd.DataFrame) -> pd.DataFrame:
     """The rows learnt from and predicted: until failure, every target added."""
     return learning.add_targets(frame[learning.until_failure(frame)]).reset_index(drop=True)
@@ -157,20 +188,25 @@ def predictions(
     chosen: list[Learner],
     protocols: list[str],
     settings: learning.LearningSettings,
+    models=(),
 ) -> pd.DataFrame:
     """Every learner's held-out predictions under every protocol, in the paper's
-    units: one row per (protocol, learner, checkpoint until failure)."""
+    units: one row per (protocol, learner, checkpoint until failure).  A learner
+    that is one of the trained ``models`` predicts the verification runs with that
+    model's forest."""
     train = evaluation_rows(training)
     parts = []
     for protocol in protocols:
         if protocol == "verification":
             tests = evaluation_rows(verification)
-            pairs = [(train, tests)]
-        else:
-            pairs = [
-                (train.iloc[fit], train.iloc[test])
-                for fit, test in protocol_splits(protocol, train, settings.folds)
-            ]
+            for learner in chosen:
+                model = own_model(models, learner, train, settings)
+                parts.append(_predicted_rows(learner, train, tests, settings, protocol, model))
+            continue
+        pairs = [
+            (train.iloc[fit], train.iloc[test])
+            for fit, test in protocol_splits(protocol, train, settings.folds)
+        ]
         for learner in chosen:
             parts += [
                 _predicted_rows(learner, fit_rows, rows, settings, protocol)
@@ -249,12 +285,16 @@ def horizons(predicted: pd.DataFrame) -> pd.DataFrame:
 
 
 def test_set_scores(
-    training: pd.DataFrame, chosen_by_protocol: dict, settings: learning.LearningSettings
+    training: pd.DataFrame,
+    chosen_by_protocol: dict,
+    settings: learning.LearningSettings,
+    models=(),
 ) -> pd.DataFrame:
     """The paper's Section 3.3 scores beside the baselines: per split protocol
     (``learning.PROTOCOLS``) and learner, R², MAE, MSE in the paper's units over
     the hold-outs of the repeated seeded splits the models' test sets use,
-    as mean and standard deviation (ddof 1)."""
+    as mean and standard deviation (ddof 1).  A learner that is one of the
+    trained ``models`` takes that model's own scores of the same splits."""
     train = evaluation_rows(training)
     rows = []
     for protocol, chosen in chosen_by_protocol.items():
@@ -263,12 +303,11 @@ def test_set_scores(
             for repeat in range(settings.repeats)
         ]
         for learner in chosen:
-            scores = []
-            for fit, test in splits:
-                part = _predicted_rows(
-                    learner, train.iloc[fit], train.iloc[test], settings, protocol
-                )
-                scores.append(learning.metrics_of(part.actual, part.predicted))
+            model = own_model(models, learner, train, settings, protocol)
+            if model is None:
+                scores = _split_scores(learner, train, splits, settings, protocol)
+            else:
+                scores = model.test_scores[list(learning.METRICS)].to_dict("records")
             row = {"protocol": protocol, "scored_as": learner.scored_as}
             row.update({"learner": learner.name, "target": learner.target})
             for name in learning.METRICS:
@@ -277,6 +316,14 @@ def test_set_scores(
                 row[f"test_{name}_mean"], row[f"test_{name}_std"] = mean, std
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _split_scores(learner: Learner, train, splits, settings, protocol: str) -> list[dict]:
+    scores = []
+    for fit, test in splits:
+        part = _predicted_rows(learner, train.iloc[fit], train.iloc[test], settings, protocol)
+        scores.append(learning.metrics_of(part.actual, part.predicted))
+    return scores
 
 
 def evaluate(
@@ -293,7 +340,7 @@ def evaluate(
     take the best parameters the paper feature set's search found for the target."""
 
     chosen = learners(feature_sets, {t: learning.best_params(models, t) for t in TARGETS})
-    predicted = predictions(training, verification, chosen, protocols, settings)
+    predicted = predictions(training, verification, chosen, protocols, settings, models)
     write_parquet(predicted, outputs["predictions"])
     per_run = per_run_scores(predicted)
     where = "rows until failure, in MPa and ms"
@@ -315,7 +362,7 @@ def evaluate(
         "run's life (t / t_f): mean over the runs, and the worst run",
     )
     write_table(
-        test_set_scores(training, {p: chosen for p in learning.PROTOCOLS}, settings),
+        test_set_scores(training, {p: chosen for p in learning.PROTOCOLS}, settings, models),
         outputs["test_set"],
         outputs["test_set_csv"],
         f"Test-set scores (the paper's Section 3.3) beside the baselines: mean ± std over "
@@ -354,7 +401,7 @@ def shift(
 
     params = {t: learning.best_params(models, t) for t in TARGETS}
     predicted = predictions(
-        training, shifted, learners(feature_sets, params), ["verification"], settings
+        training, shifted, learners(feature_sets, params), ["verification"], settings, models
     ).assign(protocol="shift")
     write_parquet(predicted, outputs["predictions"])
     per_run = per_run_scores(predicted)

@@ -73,7 +73,6 @@ wildcard_constraints:
     rock="|".join(ROCKS),
     split="|".join(SPLITS),
     target="|".join(TARGETS),
-    protocol="|".join(PROTOCOLS),
     features="|".join(FEATURE_SETS),
     point="|".join(SWEEP_POINTS),
     seed=r"\d+",
@@ -235,9 +234,17 @@ STUDY_SETS = ["paper"]
 COMPARED_SETS = list(FEATURE_SETS)
 
 
+MODEL = "results/{design}/models/{features}/{target}_{protocol}.joblib"
+
+
+def protocol_models():
+    """The train rule's outputs: one model per protocol, made in one job."""
+    return {protocol: MODEL.replace("{protocol}", protocol) for protocol in PROTOCOLS}
+
+
 def models_of(design, feature_sets):
     return expand(
-        rules.train.output.model,
+        MODEL,
         design=design,
         features=feature_sets,
         target=TARGETS,
@@ -262,7 +269,7 @@ def evaluation_protocols(wildcards):
 
 def explained_model(wildcards):
     """SHAP explains the model of the paper's protocol."""
-    return rules.train.output.model.format(
+    return MODEL.format(
         design=wildcards.design,
         features=wildcards.features,
         target=wildcards.target,

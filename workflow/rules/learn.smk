@@ -26,11 +26,11 @@ rule train:
         dataset=dataset_of("training"),
         search=rules.search.output.search,
     output:
-        model="results/{design}/models/{features}/{target}_{protocol}.joblib",
+        **protocol_models(),
     log:
-        "logs/train/{design}/{features}/{target}_{protocol}.log",
+        "logs/train/{design}/{features}/{target}.log",
     benchmark:
-        "benchmarks/train/{design}/{features}/{target}_{protocol}.tsv"
+        "benchmarks/train/{design}/{features}/{target}.tsv"
     threads: 2
     params:
         learning=learning_settings(),

@@ -55,7 +55,7 @@ from failcast.learning.forests import (
     split_predictions,
     tree_count,
 )
-from failcast.learning.model import TrainedModel, train_and_score
+from failcast.learning.model import TrainedModel, train_and_score, train_protocols
 from failcast.learning.report import (
     cross_validation_table,
     formatted_mean_std,
@@ -129,6 +129,7 @@ __all__ = [
     "shap_values",
     "split_predictions",
     "train_and_score",
+    "train_protocols",
     "tree_count",
     "until_failure",
     "verification_summary",

@@ -76,8 +76,22 @@ def train_and_score(
     feature_set: str = DEFAULT_FEATURE_SET,
     search: ModelSearch | None = None,
 ) -> TrainedModel:
-    """Score and refit a Random Forest for ``target`` under ``protocol`` at the best
-    point of the grid search of (``feature_set``, ``target``).
+    """The model of one ``protocol``: ``train_protocols`` of that protocol alone."""
+    return train_protocols(train_df, target, (protocol,), settings, feature_set, search)[protocol]
+
+
+def train_protocols(
+    train_df: pd.DataFrame,
+    target: str,
+    protocols: tuple[str, ...],
+    settings: LearningSettings | None = None,
+    feature_set: str = DEFAULT_FEATURE_SET,
+    search: ModelSearch | None = None,
+) -> dict[str, TrainedModel]:
+    """Score and refit a Random Forest for ``target`` under each of ``protocols`` at
+    the best point of the grid search of (``feature_set``, ``target``).  Only the
+    test-set splits depend on the protocol: the refit on every row, the cross
+    validation and the intervals are made once and shared.
 
     Parameters
     ----------
@@ -87,26 +101,28 @@ def train_and_score(
         when only the rows until failure are learnt.
     target : str
         A key of ``quantities.ALL_TARGETS``.
-    protocol : str
-        ``"random"`` (the paper's row-wise split) or ``"grouped"`` (runs kept whole).
+    protocols : tuple of str
+        ``"random"`` (the paper's row-wise split) and/or ``"grouped"`` (runs kept whole).
     settings : LearningSettings, optional
         Hold-out share, folds, grid, seed, repeats, rows, interval coverage.
     feature_set : str
         A key of ``quantities.FEATURE_SETS``.
     search : ModelSearch, optional
         The grid search of (``feature_set``, ``target``) on the same rows and
-        settings (``search_model``), shared by both protocols; made here if not given.
+        settings (``search_model``); made here if not given.
 
     Returns
     -------
-    TrainedModel
-        The best forest refitted on every training row; its test-set scores
-        over the repeated splits, its cross-validation scores (R² as a
-        fraction, MAE and MSE in the target's unit and its square) and its
-        interval half-widths, plain and scaled by the rock (``learning.intervals``).
+    dict
+        protocol -> TrainedModel: the best forest refitted on every training row;
+        the protocol's test-set scores over the repeated splits, the
+        cross-validation scores (R² as a fraction, MAE and MSE in the target's
+        unit and its square) and the interval half-widths, plain and scaled by
+        the rock (``learning.intervals``).
     """
     settings = settings or LearningSettings()
-    check_protocol(protocol)
+    for protocol in protocols:
+        check_protocol(protocol)
     features = feature_list(feature_set)
     df = learning_rows(train_df, target, features, settings.rows)
     if search is None:
@@ -115,7 +131,6 @@ def train_and_score(
     grid = search.result
     params = grid.best_params
     folds = {kind: cv_folds(df, kind, settings) for kind in CV_KINDS}
-    test_scores, holdout = repeated_split_scores(df, target, protocol, params, features, settings)
     # the search has already predicted its own folds with the best parameters
     predicted = {SEARCH_FOLDS: grid.best_out_of_fold}
     for kind in CV_KINDS:
@@ -124,17 +139,14 @@ def train_and_score(
     actual = df[target].to_numpy(dtype=float)
     scales = rock_scales(df, target)
     scale = scales_of(df, scales)
-    return TrainedModel(
+    shared = dict(
         target=target,
-        protocol=protocol,
         feature_set=feature_set,
         features=tuple(features),
         estimator=fitted(params, df, features, target, settings.seed, settings.n_jobs),
         best_params=params,
         grid_r2_spread=float(np.max(grid.mean_r2) - np.median(grid.mean_r2)),
-        test_scores=test_scores,
         cv_scores={kind: fold_scores(actual, predicted[kind], folds[kind]) for kind in CV_KINDS},
-        holdout=holdout,
         interval_halfwidth=conformal_halfwidth(actual, predicted["group_kfold"], settings.coverage),
         scaled_interval_halfwidth=conformal_halfwidth(
             actual / scale, predicted["group_kfold"] / scale, settings.coverage
@@ -144,3 +156,12 @@ def train_and_score(
         train_runs=tuple(sorted(df["run"].astype(str).unique())),
         settings=settings,
     )
+    models = {}
+    for protocol in protocols:
+        test_scores, holdout = repeated_split_scores(
+            df, target, protocol, params, features, settings
+        )
+        models[protocol] = TrainedModel(
+            protocol=protocol, test_scores=test_scores, holdout=holdout, **shared
+        )
+    return models
