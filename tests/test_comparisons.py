@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
 
 from failcast import comparisons, learning, tables
+from failcast.dataset import ROCK_DESCRIPTORS
 from failcast.learning import LearningSettings
+from failcast.macro import DEFAULT_FAILURE, FAILURE_DEFINITIONS
 from failcast.quantities import FEATURES
-from test_learning import synthetic_runs
+from test_learning import TINY, every_model, synthetic_runs
 
 SETTINGS = LearningSettings(seed=0, n_jobs=2)
 
@@ -174,3 +178,42 @@ def test_the_shap_table_is_a_well_formed_markdown_table(tmp_path):
     rows = (tmp_path / "shap.md").read_text().splitlines()
     assert len(rows) == 2 + len(FEATURES)
     assert len({row.count("|") for row in rows}) == 1  # no cell splits in two
+
+
+def study_like(n_runs: int, seed: int, split: str) -> pd.DataFrame:
+    """Synthetic runs with every failure definition's time (the study's is the one
+    their time to failure counts down to) and rock descriptors."""
+    frame = synthetic_runs(n_runs=n_runs, n_checkpoints=30, seed=seed, split=split)
+    times = {
+        f"failure_time_{name}": frame.failure_time
+        + (0.0 if name == DEFAULT_FAILURE else 1e-6 * (i + 1))
+        for i, name in enumerate(FAILURE_DEFINITIONS)
+    }
+    descriptors = {name: frame.rock_ucs * (i + 1) for i, name in enumerate(ROCK_DESCRIPTORS)}
+    descriptors.pop("rock_ucs")
+    broken = frame.groupby("run").bonds.cumsum()  # for the definitions that count breaks
+    return frame.assign(kind=split, broken_bonds=broken, **times, **descriptors)
+
+
+def test_the_comparison_tables_take_the_paper_models_own_fits_to_the_bit():
+    """Under the study's own failure definition, and for the pooled forest of an
+    absolute target, the tables score the paper models' forests: they take the
+    models' scores and refits, and equal tables that fit them again."""
+    settings = dataclasses.replace(TINY, rows="until_failure")
+    training, verification = study_like(12, 2, "training"), study_like(4, 5, "verification")
+    models = every_model(training, settings)
+    strangers = [dataclasses.replace(m, rows_digest="another study's rows") for m in models]
+    for table in (comparisons.failure_definitions, comparisons.transfer):
+        pd.testing.assert_frame_equal(
+            table(training, verification, models, settings),
+            table(training, verification, strangers, settings),
+            check_exact=True,
+        )
+    ttf = "time_to_failure_ms"
+    rows = learning.learning_rows(
+        comparisons.relabelled(training, DEFAULT_FAILURE), ttf, FEATURES, settings.rows
+    )
+    params = learning.best_params(models, ttf)
+    found = learning.model_fitted_on(models, rows, ttf, FEATURES, params, settings, "grouped")
+    assert found is not None and (found.target, found.protocol) == (ttf, "grouped")
+    assert learning.model_fitted_on(strangers, rows, ttf, FEATURES, params, settings) is None

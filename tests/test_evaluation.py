@@ -139,18 +139,12 @@ def test_the_time_to_failure_error_is_taken_by_quarter_of_the_run_s_life():
 def test_the_evaluation_takes_the_models_own_forests_and_scores_to_the_bit():
     """The paper forest under a model's protocol is that model: its test-set scores
     and its refitted forest are taken, not fitted again, and equal a fresh fit."""
-    from test_learning import TINY, synthetic_runs
+    from test_learning import TINY, every_model, synthetic_runs
 
     training = synthetic_runs().assign(kind="training")
     verification = synthetic_runs(4, seed=1, split="verification").assign(kind="verification")
     settings = dataclasses.replace(TINY, rows="until_failure")
-    models = [
-        model
-        for target in learning.TARGETS
-        for model in learning.train_protocols(
-            training, target, learning.PROTOCOLS, settings
-        ).values()
-    ]
+    models = every_model(training, settings)
     params = {target: learning.best_params(models, target) for target in learning.TARGETS}
     chosen = evaluation.learners(["paper"], params)
     by_protocol = {protocol: chosen for protocol in learning.PROTOCOLS}
@@ -174,3 +168,6 @@ def test_the_evaluation_takes_the_models_own_forests_and_scores_to_the_bit():
     other_seed = dataclasses.replace(settings, seed=1)
     assert evaluation.own_model(models, paper[0], train, other_seed) is None
     assert evaluation.own_model(models, paper[0], train.iloc[:-1], settings) is None
+    # the same runs and row count, another target: a failure defined elsewhere
+    relabelled = train.assign(time_to_failure_ms=train.time_to_failure_ms + 1.0)
+    assert evaluation.own_model(models, paper[1], relabelled, settings) is None

@@ -82,6 +82,15 @@ def synthetic_runs(
     return learning.add_targets(pd.concat(frames, ignore_index=True), learning.TARGETS)
 
 
+def every_model(data: pd.DataFrame, settings: LearningSettings) -> list:
+    """Both protocols' models of every target, as the train rule makes them."""
+    return [
+        model
+        for target in learning.TARGETS
+        for model in learning.train_protocols(data, target, learning.PROTOCOLS, settings).values()
+    ]
+
+
 def runs_at(df: pd.DataFrame, positions) -> set:
     return set(df["run"].to_numpy()[positions])
 

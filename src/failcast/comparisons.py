@@ -135,20 +135,24 @@ def failure_definitions(
                 f"{training.run.nunique() + verification.run.nunique()}",
             }
             train = learning.learning_rows(train_all, TTF, FEATURES, rows_choice)
-            for protocol in learning.PROTOCOLS:
-                scores, _ = learning.repeated_split_scores(
-                    train, TTF, protocol, params, FEATURES, settings
-                )
+            # under the study's own definition and rows the paper models are these forests
+            own = _own_models(models, train, TTF, FEATURES, params, settings)
+            for protocol, model in own.items():
+                if model is None:
+                    scores, _ = learning.repeated_split_scores(
+                        train, TTF, protocol, params, FEATURES, settings
+                    )
+                else:
+                    scores = model.test_scores
                 row[f"test R² ({protocol})"] = _mean_std_text(scores.r2)
                 row[f"test_r2_{protocol}_mean"] = float(scores.r2.mean())
-            forest = learning.fitted(
-                params,
-                train,
-                FEATURES,
-                TTF,
-                settings.seed,
-                settings.n_jobs,
-            )
+            refitted = _refitted(own)
+            if refitted is None:
+                forest = learning.fitted(
+                    params, train, FEATURES, TTF, settings.seed, settings.n_jobs
+                )
+            else:
+                forest = refitted.estimator
             checked = verify_all[learning.until_failure(verify_all)]
             per_run = _per_run_r2(checked, forest.predict(checked[FEATURES]), TTF)
             row.update(
@@ -161,6 +165,21 @@ def failure_definitions(
             )
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _own_models(models, train: pd.DataFrame, target: str, features, params, settings) -> dict:
+    """Protocol -> the trained model that is this forest on ``train`` (or None)."""
+    return {
+        protocol: learning.model_fitted_on(
+            models, train, target, features, params, settings, protocol
+        )
+        for protocol in learning.PROTOCOLS
+    }
+
+
+def _refitted(own: dict):
+    """A model of ``own`` (each holds the same forest refitted on every row), or None."""
+    return next((model for model in own.values() if model is not None), None)
 
 
 def chosen_failure_definition(table: pd.DataFrame) -> str:
@@ -341,9 +360,18 @@ def transfer(
             # the verification rows after the training rows: one frame for every forest
             both = pd.concat([train, checked], ignore_index=True)
             onto_checked = (np.arange(len(train)), len(train) + np.arange(len(checked)))
-            for variant in TRANSFER_VARIANTS:
+            for variant, features in TRANSFER_VARIANTS.items():
                 row = {"targets": kind, "target": target, "variant": variant}
-                for protocol in learning.PROTOCOLS:
+                # the pooled forest of an absolute target is the paper model
+                own = (
+                    dict.fromkeys(learning.PROTOCOLS)
+                    if variant == "per rock"
+                    else _own_models(models, train, target, features, params, settings)
+                )
+                for protocol, model in own.items():
+                    if model is not None:
+                        row[f"test R² ({protocol})"] = _mean_std_text(model.test_scores.r2)
+                        continue
                     splits = [
                         learning.holdout_split(
                             train, protocol, settings, seed=settings.seed + repeat
@@ -376,9 +404,13 @@ def transfer(
                     row["leave one rock out R² per rock"] = ", ".join(
                         f"{rock} {value:.2f}" for rock, value in r2.items()
                     )
-                (predicted,) = held_out_predictions(
-                    variant, both, target, params, [onto_checked], settings
-                )
+                refitted = _refitted(own)
+                if refitted is None:
+                    (predicted,) = held_out_predictions(
+                        variant, both, target, params, [onto_checked], settings
+                    )
+                else:
+                    predicted = refitted.predict(checked)
                 row["verification median R² (until failure)"] = float(
                     _per_run_r2(checked, predicted, target).median()
                 )

@@ -157,24 +157,13 @@ def _predicted_rows(
 
 
 def own_model(models, learner: Learner, train: pd.DataFrame, settings, protocol=None):
-    """The trained model among ``models`` that is ``learner`` fitted on ``train`` (the
-    evaluation's rows), under ``protocol`` when one is named, or None: the same
-    target, features and point, learnt from the same rows, split by the same seeds.
-    Its forest and its test-set scores are then the evaluation's to the bit, and are
-    not fitted again."""
-    same_splits = ("rows", "seed", "repeats", "test_fraction")
-    for model in learning.model_list(models):
-        if (
-            (model.target, model.features) == (learner.target, learner.features)
-            and protocol in (None, model.protocol)
-            and model.best_params == learner.params
-            and model.settings.rows == "until_failure"
-            and all(getattr(model.settings, k) == getattr(settings, k) for k in same_splits)
-            and model.train_runs == tuple(sorted(train["run"].astype(str).unique()))
-            and model.train_rows == len(train)
-        ):
-            return model
-    return None
+    """The trained model among ``models`` that is ``learner`` fitted on ``train``, the
+    evaluation's rows (``learning.model_fitted_on``), or None."""
+    if learner.is_clock:
+        return None
+    return learning.model_fitted_on(
+        models, train, learner.target, learner.features, learner.params, settings, protocol
+    )
 
 
 def evaluation_rows(frame: pd.DataFrame) -> pd.DataFrame:

@@ -71,13 +71,20 @@ from failcast.learning.rows import (
     learning_rows,
     until_failure,
 )
-from failcast.learning.search import GridSearch, ModelSearch, grid_search, search_model
+from failcast.learning.search import (
+    GridSearch,
+    ModelSearch,
+    grid_search,
+    rows_digest,
+    search_model,
+)
 from failcast.learning.settings import CV_KINDS, METRICS, ROWS, SPANS, LearningSettings
 from failcast.learning.store import (
     best_params,
     load_model,
     load_models,
     load_search,
+    model_fitted_on,
     save_model,
     save_search,
 )
@@ -117,6 +124,7 @@ __all__ = [
     "mean_std",
     "metrics_of",
     "metrics_table",
+    "model_fitted_on",
     "model_list",
     "out_of_fold",
     "predictions",
@@ -124,6 +132,7 @@ __all__ = [
     "save_explanation",
     "save_model",
     "save_search",
+    "rows_digest",
     "search_model",
     "shap_importance",
     "shap_values",

@@ -51,6 +51,7 @@ class TrainedModel:
     interval_scales: dict  # rock -> scale of its residuals (target unit); see learning.intervals
     train_rows: int
     train_runs: tuple
+    rows_digest: str  # of the rows learnt from (``learning.search.rows_digest``)
     settings: LearningSettings
 
     @property
@@ -154,6 +155,7 @@ def train_protocols(
         interval_scales=scales,
         train_rows=len(df),
         train_runs=tuple(sorted(df["run"].astype(str).unique())),
+        rows_digest=search.rows_digest,  # the rows' own: check_serves compared them
         settings=settings,
     )
     models = {}

@@ -1,15 +1,16 @@
-"""Trained models and grid searches written and read back."""
+"""Trained models and grid searches written, read back and found among others."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import joblib
+import pandas as pd
 
 from failcast.atomic import staged
 from failcast.learning.model import TrainedModel
 from failcast.learning.report import model_list
-from failcast.learning.search import ModelSearch
+from failcast.learning.search import ModelSearch, rows_digest
 from failcast.quantities import DEFAULT_FEATURE_SET
 
 
@@ -59,3 +60,25 @@ def best_params(models, target: str, feature_set: str = DEFAULT_FEATURE_SET) -> 
         if (model.target, model.feature_set) == (target, feature_set):
             return dict(model.best_params)
     raise ValueError(f"no {feature_set!r} model of {target!r} among those given")
+
+
+def model_fitted_on(
+    models, df: pd.DataFrame, target: str, features, params: dict, settings, protocol=None
+) -> TrainedModel | None:
+    """The model among ``models`` that is a forest of ``params`` learning ``target``
+    from ``features`` of exactly the rows ``df`` (by digest), split by the seeds of
+    ``settings`` (under ``protocol`` when one is named), or None.  Its refitted
+    forest and its test-set scores are then what fitting again would give, to the
+    bit, so the tables that score such a forest take them instead."""
+    digest = rows_digest(df, list(features), target)
+    same_splits = ("seed", "repeats", "test_fraction")
+    for model in model_list(models):
+        if (
+            (model.target, model.features) == (target, tuple(features))
+            and protocol in (None, model.protocol)
+            and model.best_params == params
+            and model.rows_digest == digest
+            and all(getattr(model.settings, k) == getattr(settings, k) for k in same_splits)
+        ):
+            return model
+    return None
