@@ -10,11 +10,10 @@ import math
 
 import pytest
 
-from failcast.calibration import (
+from failcast.calibration import CalibrationError, calibrate
+from failcast.calibration_steps import (
     STIFFNESS_RATIO_BOUNDS,
-    CalibrationError,
     Targets,
-    calibrate,
     next_micro,
     voigt_poisson,
 )
@@ -153,6 +152,35 @@ def test_a_met_poisson_ratio_holds_the_stiffness_ratio_and_e_b_and_c_b_scale():
     assert following.E_b == pytest.approx(2 * SMALL_ROCK.E_b)  # E is proportional to E_b
     assert following.c_b == pytest.approx(2 * SMALL_ROCK.c_b)  # UCS to c_b
     assert following.nu_b == SMALL_ROCK.nu_b  # only the contact model's now
+
+
+def test_a_poisson_target_beyond_reach_asks_for_the_bound_itself():
+    start = dataclasses.replace(SMALL_ROCK, stiffness_ratio=5.0)
+    run = {"youngs_modulus": 10e9, "ucs": 50e6, "poisson_ratio": 0.25}
+    following = next_micro([(start, run)], Targets(10e9, 50e6, 0.49))
+    assert following.stiffness_ratio == STIFFNESS_RATIO_BOUNDS[1]
+
+
+def test_where_measured_laws_peak_the_ratio_is_the_root_nearest_the_last_run():
+    # two runs whose Poisson's ratio over its Voigt estimate falls steeply (as d log /
+    # d log ratio = -0.4): the law then peaks near a ratio of 3.9, above its values at
+    # both bounds, so the target has two roots and neither bound brackets them
+    level = 0.2 / voigt_poisson(2.5)
+    runs = [
+        (
+            micro,
+            {
+                "youngs_modulus": 10e9,
+                "ucs": 50e6,
+                "poisson_ratio": level
+                * (micro.stiffness_ratio / 2.5) ** -0.4
+                * voigt_poisson(micro.stiffness_ratio),
+            },
+        )
+        for micro in (dataclasses.replace(SMALL_ROCK, stiffness_ratio=r) for r in (2.5, 3.0))
+    ]
+    targets = Targets(10e9, 50e6, poisson_ratio=0.212, poisson_tolerance=0.001)
+    assert 3.0 < next_micro(runs, targets).stiffness_ratio < 3.9
 
 
 def test_a_starting_stiffness_ratio_outside_the_bounds_is_refused_before_any_run(tmp_path):

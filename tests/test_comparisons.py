@@ -195,7 +195,7 @@ def study_like(n_runs: int, seed: int, split: str) -> pd.DataFrame:
     return frame.assign(kind=split, broken_bonds=broken, **times, **descriptors)
 
 
-def test_the_comparison_tables_take_the_paper_models_own_fits_to_the_bit():
+def test_the_comparison_tables_take_the_paper_models_own_fits_to_the_bit(monkeypatch):
     """Under the study's own failure definition, and for the pooled forest of an
     absolute target, the tables score the paper models' forests: they take the
     models' scores and refits, and equal tables that fit them again."""
@@ -203,17 +203,29 @@ def test_the_comparison_tables_take_the_paper_models_own_fits_to_the_bit():
     training, verification = study_like(12, 2, "training"), study_like(4, 5, "verification")
     models = every_model(training, settings)
     strangers = [dataclasses.replace(m, rows_digest="another study's rows") for m in models]
-    for table in (comparisons.failure_definitions, comparisons.transfer):
-        pd.testing.assert_frame_equal(
-            table(training, verification, models, settings),
-            table(training, verification, strangers, settings),
-            check_exact=True,
-        )
+    found = []
+    lookup = learning.model_fitted_on
+
+    def counted(*args, **kwargs):
+        model = lookup(*args, **kwargs)
+        found.append(model is not None)
+        return model
+
+    monkeypatch.setattr(learning, "model_fitted_on", counted)
+    # taken: the study's definition's 2 protocols; each absolute target's pooled forest's 2
+    for table, taken in ((comparisons.failure_definitions, 2), (comparisons.transfer, 4)):
+        found.clear()
+        reused = table(training, verification, models, settings)
+        assert sum(found) == taken
+        found.clear()
+        refitted = table(training, verification, strangers, settings)
+        assert found and not any(found)
+        pd.testing.assert_frame_equal(reused, refitted, check_exact=True)
     ttf = "time_to_failure_ms"
     rows = learning.learning_rows(
         comparisons.relabelled(training, DEFAULT_FAILURE), ttf, FEATURES, settings.rows
     )
     params = learning.best_params(models, ttf)
-    found = learning.model_fitted_on(models, rows, ttf, FEATURES, params, settings, "grouped")
-    assert found is not None and (found.target, found.protocol) == (ttf, "grouped")
+    model = learning.model_fitted_on(models, rows, ttf, FEATURES, params, settings, "grouped")
+    assert model is not None and (model.target, model.protocol) == (ttf, "grouped")
     assert learning.model_fitted_on(strangers, rows, ttf, FEATURES, params, settings) is None

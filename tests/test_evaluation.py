@@ -165,8 +165,9 @@ def test_the_evaluation_takes_the_models_own_forests_and_scores_to_the_bit():
     assert len(found) == len(grouped) == 2 and all(f is g for f, g in zip(found, grouped))
     baseline = next(learner for learner in chosen if learner.name == "strain forest")
     assert evaluation.own_model(models, baseline, train, settings) is None
-    other_seed = dataclasses.replace(settings, seed=1)
-    assert evaluation.own_model(models, paper[0], train, other_seed) is None
+    for other in ({"seed": 1}, {"repeats": 2}, {"test_fraction": 0.3}):
+        changed = dataclasses.replace(settings, **other)
+        assert evaluation.own_model(models, paper[0], train, changed) is None
     assert evaluation.own_model(models, paper[0], train.iloc[:-1], settings) is None
     # the same runs and row count, another target: a failure defined elsewhere
     relabelled = train.assign(time_to_failure_ms=train.time_to_failure_ms + 1.0)

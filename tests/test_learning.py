@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import os
 
@@ -306,8 +307,8 @@ def test_one_job_s_two_protocols_equal_two_jobs_to_the_bit(data, models):
         for protocol, model in together.items():
             alone = models[target][protocol]
             assert model.protocol == protocol and model.best_params == alone.best_params
-            pd.testing.assert_frame_equal(model.test_scores, alone.test_scores)
-            pd.testing.assert_frame_equal(model.holdout, alone.holdout)
+            pd.testing.assert_frame_equal(model.test_scores, alone.test_scores, check_exact=True)
+            pd.testing.assert_frame_equal(model.holdout, alone.holdout, check_exact=True)
             for kind in learning.CV_KINDS:
                 for metric in learning.METRICS:
                     np.testing.assert_array_equal(
@@ -506,6 +507,14 @@ def test_saved_model_loads_and_predicts_the_same(tmp_path, models, data):
     loaded = learning.load_model(path)
     np.testing.assert_array_equal(loaded.predict(data), model.predict(data))
     assert loaded.train_runs == model.train_runs
+
+
+def test_a_model_saved_without_a_field_of_today_s_is_refused_in_one_line(tmp_path, models):
+    older = copy.copy(models["axial_stress"]["grouped"])
+    del older.__dict__["rows_digest"]  # as pickled before models kept their rows' digest
+    path = learning.save_model(older, tmp_path / "older.joblib")
+    with pytest.raises(TypeError, match=r"older failcast \(no rows_digest\); make it again"):
+        learning.load_model(path)
 
 
 # ---------------------------------------------------------------- errors

@@ -40,7 +40,7 @@ set-resources:
   simulate_with_final_state: *simulate   # the runs the sample figures show: the same
 
 set-threads:
-  # CPUs of each Random Forest search and model (the plugin asks Slurm for as many
-  # per task). change: up to a node's cores.
+  # CPUs of each Random Forest search and train job (one makes both protocols'
+  # models; the plugin asks Slurm for as many per task). change: up to a node's cores.
   search: 2
   train: 2

@@ -4,16 +4,7 @@ The paper's method, automated.  Three knobs steer three properties:
 
     E_b -> E,   c_b -> UCS,   stiffness_ratio -> Poisson's ratio,
 
-and the scaling laws of a bonded-particle model at a fixed packing say most of
-how: every stiffness scales with E_b, so E is proportional to E_b and Poisson's
-ratio does not move with it; every strength scales with c_b, so UCS is
-proportional to c_b.  E/E_b, UCS/c_b and Poisson's ratio then depend on the
-stiffness ratio k_n/k_s alone (``_RatioLaws``).  So each iteration sets the
-ratio for the target Poisson's ratio first, then E_b and c_b for E and UCS at
-that ratio; once Poisson's ratio is met the ratio stays, and E_b and c_b scale
-exactly.  That matters beyond speed: at a fixed packing UCS moves by a few per
-cent with the ratio in ways no smooth law follows, but not with E_b and c_b.
-No knob moves by more than a factor ``MAX_STEP`` at once.
+and ``calibration_steps`` says how each iteration steps them.
 
 Tied to nu_b as for an isotropic solid, 2(1 + nu_b), the stiffness ratio
 cannot pass 3 (nu_b < 0.5), which left three of the paper's rocks below their
@@ -40,156 +31,23 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
 import numpy as np
-from scipy.optimize import brentq
 
 from failcast import engine
 from failcast.atomic import write_text
+from failcast.calibration_steps import KNOBS, STIFFNESS_RATIO_BOUNDS, Targets, next_micro
 from failcast.digests import run_digests
 from failcast.macro import FAILED
 from failcast.outputs import OutputError, read_json
 from failcast.parameters import Loading, MicroParameters, Sample, run_parameters
 from failcast.simulation import pack_sample, run_compression
 
-# property in the run summary -> the micro-parameter that steers it
-KNOBS = {"youngs_modulus": "E_b", "ucs": "c_b", "poisson_ratio": "stiffness_ratio"}
-# k_n/k_s, shear springs softer than normal ones (at 1 the Voigt estimate is 0)
-STIFFNESS_RATIO_BOUNDS = (1.1, 10.0)
-# d log(E/E_b, UCS/c_b, Poisson's ratio / Voigt) / d log(ratio) until two runs measure
-# them: rock 1's sample at the config's micro-parameters, ratio 2.5 against 10
-# (docs/workflow.md, "Calibration")
-RATIO_SENSITIVITY = (-0.30, -0.23, 0.06)
-# two runs whose ratios differ by less (in log) measure no slope: the prior stays
-RATIO_SPAN = 0.01
-MAX_STEP = 3.0  # largest factor a knob moves by in one iteration
-
 
 class CalibrationError(RuntimeError):
     """The targets were not reached within the allowed runs or the knobs' bounds."""
-
-
-@dataclass(frozen=True)
-class Targets:
-    """What a rock is calibrated to: a value and a tolerance per property."""
-
-    youngs_modulus: float
-    ucs: float
-    poisson_ratio: float
-    relative_tolerance: float = 0.02  # for E and UCS
-    poisson_tolerance: float = 0.01  # absolute
-    poisson: str = "required"  # or "closest": accept the ratio's bound when the target is beyond it
-
-    def __post_init__(self):
-        if self.poisson not in ("required", "closest"):
-            raise ValueError(f"poisson must be 'required' or 'closest', got {self.poisson!r}")
-
-    @classmethod
-    def middle_of(cls, laboratory: dict, **tolerances) -> Targets:
-        return cls(**{name: 0.5 * sum(laboratory[name]) for name in KNOBS}, **tolerances)
-
-    def miss(self, name: str, value: float) -> float | None:
-        """How far ``value`` of property ``name`` is from its target (absolute for
-        Poisson's ratio, relative otherwise), or None within tolerance."""
-        target = getattr(self, name)
-        if name == "poisson_ratio":
-            return value - target if abs(value - target) > self.poisson_tolerance else None
-        return value / target - 1 if abs(value / target - 1) > self.relative_tolerance else None
-
-    def misses(self, summary: dict) -> dict[str, float]:
-        """Property -> how far it is from its target, for those outside tolerance."""
-        missed = {name: self.miss(name, summary[name]) for name in KNOBS}
-        return {name: miss for name, miss in missed.items() if miss is not None}
-
-
-def voigt_poisson(stiffness_ratio: float) -> float:
-    """Poisson's ratio of a random packing of bonded spheres under uniform strain,
-    (1 - l)/(4 + l) with l = k_s/k_n = 1/stiffness_ratio: the shape, not the level,
-    of how the ratio sets Poisson's ratio."""
-    return (stiffness_ratio - 1) / (4 * stiffness_ratio + 1)
-
-
-@dataclass(frozen=True)
-class _RatioLaws:
-    """E/E_b, UCS/c_b and Poisson's ratio over its uniform-strain (Voigt) estimate
-    as functions of the stiffness ratio: power laws through the last run, with the
-    slopes of the last two runs of different ratios, else ``RATIO_SENSITIVITY``.
-    Softer shear springs let the sample bulge more, and lower E and UCS a little."""
-
-    ratio: float  # the last run's
-    youngs_per_e_b: float
-    ucs_per_c_b: float
-    poisson_over_voigt: float
-    slopes: tuple[float, float, float]  # d log of each per d log ratio
-
-    @classmethod
-    def through(cls, runs: list[tuple[MicroParameters, dict]]) -> _RatioLaws:
-        def point(micro: MicroParameters, summary: dict) -> np.ndarray:
-            return np.array(
-                [
-                    summary["youngs_modulus"] / micro.E_b,
-                    summary["ucs"] / micro.c_b,
-                    summary["poisson_ratio"] / voigt_poisson(micro.stiffness_ratio),
-                ]
-            )
-
-        micro, summary = runs[-1]
-        last = point(micro, summary)
-        slopes = RATIO_SENSITIVITY
-        for earlier, seen in reversed(runs[:-1]):
-            span = np.log(micro.stiffness_ratio / earlier.stiffness_ratio)
-            if abs(span) > RATIO_SPAN:
-                slopes = tuple(map(float, np.log(last / point(earlier, seen)) / span))
-                break
-        return cls(micro.stiffness_ratio, *map(float, last), slopes)
-
-    def at(self, ratio: float) -> np.ndarray:
-        """E/E_b, UCS/c_b and Poisson's ratio at ``ratio``."""
-        scale = (ratio / self.ratio) ** np.array(self.slopes)
-        youngs, ucs, over_voigt = scale * [
-            self.youngs_per_e_b,
-            self.ucs_per_c_b,
-            self.poisson_over_voigt,
-        ]
-        return np.array([youngs, ucs, over_voigt * voigt_poisson(ratio)])
-
-    def ratio_for(self, poisson_ratio: float) -> float:
-        """The stiffness ratio these laws give ``poisson_ratio`` at, within the bounds."""
-        low, high = np.log(STIFFNESS_RATIO_BOUNDS)
-
-        def miss(log_ratio: float) -> float:
-            return float(self.at(np.exp(log_ratio))[2] - poisson_ratio)
-
-        if miss(low) * miss(high) > 0:  # no root between the bounds: the nearer bound
-            return float(np.exp(min((low, high), key=lambda x: abs(miss(x)))))
-        return float(np.exp(brentq(miss, low, high, xtol=1e-12)))
-
-
-def next_micro(runs: list[tuple[MicroParameters, dict]], targets: Targets) -> MicroParameters:
-    """The next iteration's parameters from the runs so far (micro-parameters and
-    their run summaries, in order): the stiffness ratio whose Poisson's ratio the
-    laws through the last run give the target (held while the target is met), then
-    E_b and c_b that give E and UCS at that ratio; each knob moves by at most a
-    factor ``MAX_STEP``, the ratio within its bounds."""
-    micro, summary = runs[-1]
-    laws = _RatioLaws.through(runs)
-    ratio = micro.stiffness_ratio
-    if targets.miss("poisson_ratio", summary["poisson_ratio"]) is not None:
-        ratio = _within_step(ratio, laws.ratio_for(targets.poisson_ratio))
-    youngs_per_e_b, ucs_per_c_b, _ = laws.at(ratio)
-    return dataclasses.replace(
-        micro,
-        E_b=_within_step(micro.E_b, targets.youngs_modulus / youngs_per_e_b),
-        c_b=_within_step(micro.c_b, targets.ucs / ucs_per_c_b),
-        stiffness_ratio=ratio,
-    )
-
-
-def _within_step(now: float, wanted: float) -> float:
-    return float(np.clip(wanted, now / MAX_STEP, now * MAX_STEP))
 
 
 def calibrate(

@@ -27,7 +27,7 @@ import dataclasses
 import math
 
 from failcast import study
-from failcast.calibration import KNOBS
+from failcast.calibration_steps import KNOBS
 from failcast.parameters import STABLE_DT_FRACTION, Loading
 from failcast.sample_size import CRITICAL_STRAIN, cost_text, estimated_particles, estimated_steps
 from failcast.schema import schema

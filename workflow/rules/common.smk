@@ -18,7 +18,7 @@ if failcast.REPO_ROOT != CHECKOUT:
 from failcast import config as configuration
 from failcast import digests, engine, startup, study
 from failcast.validation import size_effect, tradeoff
-from failcast.calibration import KNOBS
+from failcast.calibration_steps import KNOBS
 from failcast.calibration import STUDY_REPORT as CALIBRATION_REPORT
 from failcast.learning.settings import SEARCH_KEYS
 from failcast.quantities import FEATURE_SETS, PROTOCOLS, TARGETS

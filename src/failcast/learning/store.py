@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import joblib
@@ -25,6 +26,12 @@ def _load(path, kind: type):
     value = joblib.load(Path(path))
     if not isinstance(value, kind):
         raise TypeError(f"{path} holds a {type(value).__name__}, not a {kind.__name__}")
+    missing = [field.name for field in dataclasses.fields(kind) if not hasattr(value, field.name)]
+    if missing:
+        raise TypeError(
+            f"{path} was written by an older failcast (no {', '.join(missing)}); make it "
+            "again (snakemake --forcerun train search)"
+        )
     return value
 
 
@@ -76,9 +83,17 @@ def model_fitted_on(
         if (
             (model.target, model.features) == (target, tuple(features))
             and protocol in (None, model.protocol)
-            and model.best_params == params
+            and _same_params(model.best_params, params)
             and model.rows_digest == digest
             and all(getattr(model.settings, k) == getattr(settings, k) for k in same_splits)
         ):
             return model
     return None
+
+
+def _same_params(ours: dict, theirs: dict) -> bool:
+    """Equal values of equal types: scikit-learn reads ``max_features=1`` as one
+    feature and ``1.0`` as all of them."""
+    return ours.keys() == theirs.keys() and all(
+        type(ours[key]) is type(theirs[key]) and ours[key] == theirs[key] for key in ours
+    )
