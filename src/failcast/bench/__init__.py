@@ -8,6 +8,8 @@ otherwise:
   against other builds in one invocation, or side by side (``bench.engine``);
 - ``catalogue``: what the break catalogue costs, side by side (``bench.engine``);
 - ``window``: what the in-deck window statistics cost (``bench.engine``);
+- ``lammps``: this engine against LAMMPS' BPM package on a hold-out sample,
+  side by side (``bench.lammps``);
 - ``stability``: the small test rock at and past the time-step guard, and at
   extreme settings (``bench.stability``);
 - ``packing``: the project's packer and GenGeo side by side (``bench.packing``);
@@ -32,6 +34,7 @@ from failcast.atomic import write_text
 from failcast.bench.contention import contention_benchmark
 from failcast.bench.engine import catalogue_benchmark, engine_benchmark, window_benchmark
 from failcast.bench.grid import grid_benchmark
+from failcast.bench.lammps import lammps_benchmark
 from failcast.bench.packing import packing_benchmark
 from failcast.bench.scaling import STEPS, TARGET_PARTICLES, scaling_benchmark
 from failcast.bench.stability import stability_benchmark
@@ -53,6 +56,10 @@ def _catalogue(args) -> dict:
 
 def _window(args) -> dict:
     return window_benchmark(args.folder)
+
+
+def _lammps(args) -> dict:
+    return lammps_benchmark(args.folder, args.rounds)
 
 
 def _stability(args) -> dict:
@@ -188,6 +195,18 @@ def parser() -> argparse.ArgumentParser:
         help="side-by-side rounds, the cores swapped each (default 2)",
     )
     command("window", _window, "what the window statistics (the memory features) cost")
+    lammps = command(
+        "lammps",
+        _lammps,
+        "this engine against LAMMPS' bonded-particle model (BPM) on a hold-out sample, "
+        "side by side",
+    )
+    lammps.add_argument(
+        "--rounds",
+        type=int,
+        default=2,
+        help="side-by-side rounds, the cores swapped each (default 2)",
+    )
     command(
         "stability",
         _stability,

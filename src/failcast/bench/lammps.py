@@ -1,0 +1,269 @@
+"""This engine against LAMMPS' bonded-particle model on a hold-out sample.
+
+``failcast-bench lammps`` packs a cylinder of the dense cylinder's size with a
+seed that no benchmark, test or study uses, so that nothing in the engine was
+tuned on it.  This engine compresses it at the study's settings, to failure;
+LAMMPS compresses the same particles and bonds with its BPM package
+(``bond_style bpm/rotational``, ``fix nve/bpm/sphere``), a Hooke contact with
+history for the unbonded pairs, its end layers driven at the platen speed,
+at the same time step.  This engine's cost is per particle-step before the
+stress peak (its loop timers), LAMMPS' over an elastic window in which no
+bond breaks; this engine's also holds what the study measures (mesh platens,
+window statistics, the break catalogue), LAMMPS' holds none of it.  The two
+run side by side, a core each, swapping cores every round, so that the
+host's drift reaches both alike.
+
+LAMMPS comes from the Python package ``lammps`` (with MPICH's wheel), which
+the benchmark installs on first use into a virtual environment of its own,
+``.cache/lammps`` beside the engine's cache: MPICH must stay off the PATH
+whose Open MPI the engine uses.  That build is generic x86-64; this engine
+is built for the host's instruction set (``failcast-engine``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import re
+import statistics
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from failcast import engine
+from failcast.atomic import write_text
+from failcast.bench.engine import loop_costs, two_cores
+from failcast.bench.samples import DENSE_CYLINDER, DENSE_ROCK
+from failcast.datafile import BondedSpheres, read_data_file
+from failcast.engine.builder import CACHE_DIR, EngineError, say
+from failcast.parameters import Loading
+from failcast.simulation import pack_sample
+
+# a seed no sample of the tests, benchmarks or default study is packed with
+HOLD_OUT_CYLINDER = dataclasses.replace(DENSE_CYLINDER, seed=8191)
+LAMMPS_PACKAGE = "lammps[mpi]==2025.7.22.4.0"
+LAMMPS_VENV = CACHE_DIR.parent / "lammps"  # .cache/lammps beside .cache/engine
+# LAMMPS' steps: a warm-up run, then the timed one, both before any break
+WARM_UP_STEPS = 500
+TIMED_STEPS = 3000
+
+
+class LammpsError(EngineError):
+    """LAMMPS with the BPM package could not be installed, or its run failed."""
+
+
+def lammps_binary() -> Path:
+    """LAMMPS' ``lmp`` from the benchmark's own virtual environment, installed on first use."""
+    binary = LAMMPS_VENV / "bin" / "lmp"
+    if binary.exists():
+        return binary
+    say(f"installing {LAMMPS_PACKAGE} into {LAMMPS_VENV} (a minute or two, once)")
+    try:
+        subprocess.run([sys.executable, "-m", "venv", str(LAMMPS_VENV)], check=True)
+        subprocess.run(
+            [str(LAMMPS_VENV / "bin" / "python"), "-m", "pip", "install", "--quiet"]
+            + ["--disable-pip-version-check", LAMMPS_PACKAGE],
+            check=True,
+        )
+    except (OSError, subprocess.CalledProcessError) as error:
+        raise LammpsError(f"could not install {LAMMPS_PACKAGE}: {error}") from None
+    if not binary.exists():
+        raise LammpsError(f"{LAMMPS_PACKAGE} installed no lmp in {binary.parent}")
+    return binary
+
+
+def bond_lengths(spheres: BondedSpheres) -> np.ndarray:
+    i, j = spheres.bonds.T
+    return np.linalg.norm(spheres.positions[j] - spheres.positions[i], axis=1)
+
+
+def write_lammps_data(path: Path, spheres: BondedSpheres) -> None:
+    """The sample as a LAMMPS data file of atom style bpm/sphere: ``id type
+    molecule diameter density x y z``, the bonds once each."""
+    lines = [
+        "LAMMPS data file: failcast sample for bond_style bpm/rotational",
+        "",
+        f"{len(spheres.radii)} atoms",
+        f"{len(spheres.bonds)} bonds",
+        "1 atom types",
+        "1 bond types",
+        "",
+    ]
+    for (lo, hi), axis in zip(spheres.box, "xyz"):
+        lines.append(f"{lo:.17g} {hi:.17g} {axis}lo {axis}hi")
+    lines += ["", "Atoms # bpm/sphere", ""]
+    for index, (position, radius) in enumerate(zip(spheres.positions, spheres.radii), start=1):
+        x, y, z = position
+        lines.append(
+            f"{index} 1 1 {2 * radius:.17g} {spheres.density:.17g} {x:.17g} {y:.17g} {z:.17g}"
+        )
+    lines += ["", "Bonds", ""]
+    lines += [f"{n} 1 {i + 1} {j + 1}" for n, (i, j) in enumerate(spheres.bonds, start=1)]
+    write_text(path, "\n".join(lines) + "\n")
+
+
+def lammps_deck(
+    spheres: BondedSpheres, data_file: str, dt: float, speed: float, friction: float
+) -> str:
+    """A LAMMPS deck that compresses the sample between its end layers, each
+    driven at ``speed``, grains touching with Coulomb ``friction``.  One bond
+    type, whose springs and strengths are the dense rock's for the sample's
+    mean bond (k_n = E A/L, k_s = k_n/ratio, k_t = G J/L, k_b = E I/L, and
+    ESyS-Particle's critical loads; LAMMPS sums the four load ratios where
+    this engine tests Mohr-Coulomb), and no damping."""
+    micro = DENSE_ROCK
+    length = float(bond_lengths(spheres).mean())
+    radius = 0.5 * length  # ESyS-Particle's bond radius, half the rest length
+    area, inertia = math.pi * radius**2, 0.25 * math.pi * radius**4
+    polar = 2 * inertia
+    shear_modulus = micro.E_b / micro.stiffness_ratio
+    k_n, k_s = micro.E_b * area / length, shear_modulus * area / length
+    k_t, k_b = shear_modulus * polar / length, micro.E_b * inertia / length
+    c, tan_phi = micro.c_b, micro.tan_phi_b
+    critical = (c * area / tan_phi, c * area, c * polar / radius, c * inertia / (radius * tan_phi))
+    contact_k = math.pi * micro.E_b * float(spheres.radii.mean()) / 2
+    r_max = float(spheres.radii.max())
+    skin = 0.25 * r_max
+    cutoff = max(float(bond_lengths(spheres).max()), 2 * r_max) + 2 * skin
+    z_lo, z_hi = spheres.positions[:, 2].min(), spheres.positions[:, 2].max()
+    coefficients = " ".join(f"{v:.10g}" for v in (k_n, k_s, k_t, k_b, *critical))
+    return f"""\
+units           si
+atom_style      bpm/sphere
+boundary        f f f
+newton          on off
+comm_modify     vel yes cutoff {cutoff:.6g}
+read_data       {data_file} extra/special/per/atom 64
+neighbor        {skin:.6g} bin
+neigh_modify    delay 0 every 1 check yes
+special_bonds   lj 0.0 1.0 1.0 coul 1.0 1.0 1.0
+pair_style      gran/hooke/history {contact_k:.10g} {2 * contact_k / 7:.10g} 0.0 0.0 {friction} 0
+pair_coeff      * *
+bond_style      bpm/rotational smooth no
+bond_coeff      1 {coefficients} 0.0 0.0 0.0 0.0
+fix             integrate all nve/bpm/sphere
+region          top_layer block INF INF INF INF {z_hi - r_max:.10g} INF
+region          bottom_layer block INF INF INF INF INF {z_lo + r_max:.10g}
+group           top region top_layer
+group           bottom region bottom_layer
+velocity        top set 0 0 {-speed}
+velocity        bottom set 0 0 {speed}
+fix             drive_top top setforce 0 0 0
+fix             drive_bottom bottom setforce 0 0 0
+compute         bonds_now all nbond/atom
+compute         bonds all reduce sum c_bonds_now
+thermo_style    custom step c_bonds f_drive_top[3] f_drive_bottom[3]
+thermo          500
+timestep        {dt:.10g}
+run             {WARM_UP_STEPS}
+run             {TIMED_STEPS}
+"""
+
+
+def run_lammps(folder: Path, spheres: BondedSpheres, dt: float, loading: Loading) -> dict:
+    """LAMMPS' cost per particle-step over its timed run; its bonds at the
+    start and the end, and the axial force on the top and bottom layers at
+    the end (what holds them to the platen speed)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    write_lammps_data(folder / "sample.lmp", spheres)
+    write_text(
+        folder / "in.bpm",
+        lammps_deck(spheres, "sample.lmp", dt, loading.platen_speed, loading.friction),
+    )
+    run = subprocess.run(
+        [str(lammps_binary()), "-in", "in.bpm", "-log", "log.lammps", "-screen", "none"],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+    )
+    log = folder / "log.lammps"
+    text = log.read_text() if log.exists() else ""
+    if run.returncode != 0:
+        last = (re.findall(r"ERROR.*", text) or [run.stderr.strip() or "no log"])[-1]
+        raise LammpsError(f"LAMMPS failed in {folder}: {last}")
+    loops = [float(t) for t in re.findall(r"Loop time of ([0-9.eE+-]+) on", text)]
+    number = r"\s+([0-9.eE+-]+)"
+    thermo = [
+        [float(v) for v in row] for row in re.findall(rf"^\s*\d+{number * 3}\s*$", text, re.M)
+    ]
+    particles = len(spheres.radii)
+    return {
+        "particles": particles,
+        # nbond/atom counts each bond at both its atoms
+        "bonds_at_start": thermo[0][0] / 2,
+        "bonds_at_end": thermo[-1][0] / 2,
+        "axial_force_top_N": thermo[-1][1],
+        "axial_force_bottom_N": thermo[-1][2],
+        "us_per_particle_step": round(1e6 * loops[-1] / (TIMED_STEPS * particles), 4),
+    }
+
+
+def critical_and_used_step(log: Path) -> tuple[float, float]:
+    found = re.search(r"failcast: critical time step (\S+) s, dt (\S+) s", log.read_text())
+    return float(found.group(1)), float(found.group(2))
+
+
+def lammps_benchmark(folder: Path, rounds: int) -> dict:
+    """Per round, this engine's cost per particle-step before the peak and
+    LAMMPS' before any break, run at once on a core each, and their ratio
+    (this engine over LAMMPS); the ratio's range over the rounds."""
+    folder.mkdir(parents=True, exist_ok=True)
+    sample_file = folder / "hold_out.data"
+    pack_sample(HOLD_OUT_CYLINDER, sample_file)
+    spheres = read_data_file(sample_file)
+    loading = Loading()
+    lammps_binary()  # installed before any timing
+    probe = loop_costs(folder / "probe", loading, None, sample_file)
+    _, dt = critical_and_used_step(folder / "probe" / "in.compression.log")
+    cores = two_cores("the LAMMPS comparison")
+
+    def pinned(core: int, work):
+        os.sched_setaffinity(0, {core})  # inherited by the engine's process
+        return work()
+
+    per_round = []
+    for number in range(rounds):
+        ours_core, theirs_core = cores if number % 2 == 0 else cores[::-1]
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            ours = pool.submit(
+                pinned,
+                ours_core,
+                lambda: loop_costs(folder / f"round{number}_this", loading, None, sample_file),
+            )
+            theirs = pool.submit(
+                pinned,
+                theirs_core,
+                lambda: run_lammps(folder / f"round{number}_lammps", spheres, dt, loading),
+            )
+            ours, theirs = ours.result(), theirs.result()
+        this_cost = ours["us_per_particle_step_before_peak"]
+        per_round.append(
+            {
+                "this_core": ours_core,
+                "lammps_core": theirs_core,
+                "this_us_per_particle_step_before_peak": this_cost,
+                "lammps_us_per_particle_step": theirs["us_per_particle_step"],
+                "lammps_bonds_at_start": theirs["bonds_at_start"],
+                "lammps_bonds_at_end": theirs["bonds_at_end"],
+                "lammps_axial_force_top_N": theirs["axial_force_top_N"],
+                "lammps_axial_force_bottom_N": theirs["axial_force_bottom_N"],
+                "cost_ratio": round(this_cost / theirs["us_per_particle_step"], 3),
+            }
+        )
+    ratios = [r["cost_ratio"] for r in per_round]
+    return {
+        "sample": dataclasses.asdict(HOLD_OUT_CYLINDER),
+        "particles": probe["particles"],
+        "bonds": probe["bonds"],
+        "dt_s": dt,
+        "lammps": LAMMPS_PACKAGE,
+        "engine": str(engine.binary_path()),
+        "rounds": per_round,
+        "cost_ratio_min": min(ratios),
+        "cost_ratio_median": statistics.median(ratios),
+        "cost_ratio_max": max(ratios),
+    }
