@@ -120,3 +120,11 @@ def test_a_sample_flung_apart_by_its_platens_names_the_particles_left(tmp_path, 
     assert re.fullmatch(
         r"\d+ particles left the sample before failure \(step \d+\)", str(failure.value)
     )
+
+
+def test_a_run_on_a_missing_engine_is_refused_in_one_line(tmp_path):
+    with pytest.raises(EngineError, match=r"is missing: run `failcast-engine build`") as raised:
+        run_compression(
+            tmp_path, SMALL_CYLINDER, SMALL_ROCK, SMALL_LOADING, binary=tmp_path / "no-engine"
+        )
+    assert "\n" not in str(raised.value)

@@ -223,6 +223,7 @@ def run_compression(
         if sample_file is None:
             pack_sample(sample, data_file)
             sample_file = data_file
+        engine.check_runnable(binary)  # the digests read it
         # of the sample as given: the run's copy also declares the platens' material
         digests = run_digests(sample_file, binary)
         write_deck_sample(sample_file, data_file)

@@ -5,7 +5,7 @@ Command line: ``failcast-engine build`` (prints the binary's path) and
 """
 
 from failcast.engine.builder import EngineError, binary_path, build, build_key, version
-from failcast.engine.runner import binary_from_record, run_deck
+from failcast.engine.runner import binary_from_record, check_runnable, run_deck
 
 __all__ = [
     "EngineError",
@@ -13,6 +13,7 @@ __all__ = [
     "binary_path",
     "build",
     "build_key",
+    "check_runnable",
     "run_deck",
     "version",
 ]

@@ -80,7 +80,8 @@ def _failure_reason(returncode: int, log_text: str, result: subprocess.Completed
     return reason
 
 
-def _check_runnable(binary: Path) -> None:
+def check_runnable(binary: Path) -> None:
+    """Refuse, in one line, a binary that is missing or cannot be executed."""
     if not binary.exists():
         raise EngineError(f"LIGGGHTS binary {binary} is missing: run `failcast-engine build`")
     if not binary.is_file() or not os.access(binary, os.X_OK):
@@ -112,7 +113,7 @@ def run_deck(
     last lines; so does a binary that cannot run or writes no log.
     """
     binary = Path(binary).resolve() if binary else binary_path()  # it runs in the deck's folder
-    _check_runnable(binary)
+    check_runnable(binary)
     deck = Path(deck).resolve()
     log = deck.parent / f"{deck.name}.log"
     # an earlier run's log would stand for this one if the engine died before writing its own
