@@ -38,7 +38,7 @@ import pandas as pd
 from failcast import engine
 from failcast.bench.samples import DENSE_CYLINDER, DENSE_ROCK, packed_dense_cylinder
 from failcast.engine.loop_timers import cost_per_particle_step, loop_segments, steady_segments
-from failcast.parameters import Loading
+from failcast.parameters import Loading, Sample
 from failcast.simulation import run_compression
 
 # a time step well inside the stable range, a broken pair's contact on the
@@ -72,11 +72,18 @@ def timed_run(folder: Path, loading: Loading, binary: Path | None, sample_file: 
     return run
 
 
-def loop_costs(folder: Path, loading: Loading, binary: Path | None, sample_file: Path) -> dict:
-    """One compression of the dense cylinder (packed in ``sample_file``): its loop
-    timers' cost per particle-step before and after the peak, and its result."""
+def loop_costs(
+    folder: Path,
+    loading: Loading,
+    binary: Path | None,
+    sample_file: Path,
+    sample: Sample = DENSE_CYLINDER,
+) -> dict:
+    """One compression of ``sample`` (by default the dense cylinder), packed in
+    ``sample_file``: its loop timers' cost per particle-step before and after
+    the peak, and its result."""
     result = run_compression(
-        folder, DENSE_CYLINDER, DENSE_ROCK, loading, binary=binary, sample_file=sample_file
+        folder, sample, DENSE_ROCK, loading, binary=binary, sample_file=sample_file
     )
     segments = loop_segments(folder / "in.compression.log")
     peak = result.summary["peak_step"]

@@ -11,12 +11,13 @@ stress peak (its loop timers), LAMMPS' over an elastic window in which no
 bond breaks; this engine's also holds what the study measures (mesh platens,
 window statistics, the break catalogue), LAMMPS' holds none of it.  The two
 run side by side, a core each, swapping cores every round, so that the
-host's drift reaches both alike.
+host's drift reaches both alike: LAMMPS runs for as many steps as take as
+long as this engine's steps before the peak (timed in a run of each alone).
 
-LAMMPS comes from the Python package ``lammps`` (with MPICH's wheel), which
-the benchmark installs on first use into a virtual environment of its own,
-``.cache/lammps`` beside the engine's cache: MPICH must stay off the PATH
-whose Open MPI the engine uses.  That build is generic x86-64; this engine
+LAMMPS comes from the package index's ``lammps`` wheel (packaged outside the
+LAMMPS project, with MPICH's wheel), which the benchmark installs on first
+use into a virtual environment of its own, ``.cache/lammps`` beside the
+engine's cache: MPICH must stay off the PATH whose Open MPI the engine uses.  That build is generic x86-64; this engine
 is built for the host's instruction set (``failcast-engine``).
 """
 
@@ -39,7 +40,7 @@ from failcast.atomic import write_text
 from failcast.bench.engine import loop_costs, two_cores
 from failcast.bench.samples import DENSE_CYLINDER, DENSE_ROCK
 from failcast.datafile import BondedSpheres, read_data_file
-from failcast.engine.builder import CACHE_DIR, EngineError, say
+from failcast.engine.builder import CACHE_DIR, EngineError
 from failcast.parameters import Loading
 from failcast.simulation import pack_sample
 
@@ -47,9 +48,9 @@ from failcast.simulation import pack_sample
 HOLD_OUT_CYLINDER = dataclasses.replace(DENSE_CYLINDER, seed=8191)
 LAMMPS_PACKAGE = "lammps[mpi]==2025.7.22.4.0"
 LAMMPS_VENV = CACHE_DIR.parent / "lammps"  # .cache/lammps beside .cache/engine
-# LAMMPS' steps: a warm-up run, then the timed one, both before any break
+# LAMMPS' steps: a warm-up run, then the timed one (by default this many), both before any break
 WARM_UP_STEPS = 500
-TIMED_STEPS = 3000
+TIMED_STEPS = 1000
 
 
 class LammpsError(EngineError):
@@ -61,7 +62,11 @@ def lammps_binary() -> Path:
     binary = LAMMPS_VENV / "bin" / "lmp"
     if binary.exists():
         return binary
-    say(f"installing {LAMMPS_PACKAGE} into {LAMMPS_VENV} (a minute or two, once)")
+    print(
+        f"failcast-bench: installing {LAMMPS_PACKAGE} into {LAMMPS_VENV} (a minute or two, once)",
+        file=sys.stderr,
+        flush=True,
+    )
     try:
         subprocess.run([sys.executable, "-m", "venv", str(LAMMPS_VENV)], check=True)
         subprocess.run(
@@ -107,12 +112,14 @@ def write_lammps_data(path: Path, spheres: BondedSpheres) -> None:
 
 
 def lammps_deck(
-    spheres: BondedSpheres, data_file: str, dt: float, speed: float, friction: float
+    spheres: BondedSpheres, data_file: str, dt: float, loading: Loading, timed_steps: int
 ) -> str:
     """A LAMMPS deck that compresses the sample between its end layers, each
-    driven at ``speed``, grains touching with Coulomb ``friction``.  One bond
-    type, whose springs and strengths are the dense rock's for the sample's
-    mean bond (k_n = E A/L, k_s = k_n/ratio, k_t = G J/L, k_b = E I/L, and
+    driven at the platen speed (from the first step: this engine ramps it up
+    over 2000), grains touching with the loading's Coulomb friction, for
+    ``timed_steps`` after a warm-up.  One bond type, whose springs and
+    strengths are the dense rock's for the sample's mean bond (k_n = E A/L,
+    k_s = k_n/ratio, k_t = G J/L, k_b = E I/L times the bending factor, and
     ESyS-Particle's critical loads; LAMMPS sums the four load ratios where
     this engine tests Mohr-Coulomb), and no damping."""
     micro = DENSE_ROCK
@@ -122,7 +129,8 @@ def lammps_deck(
     polar = 2 * inertia
     shear_modulus = micro.E_b / micro.stiffness_ratio
     k_n, k_s = micro.E_b * area / length, shear_modulus * area / length
-    k_t, k_b = shear_modulus * polar / length, micro.E_b * inertia / length
+    k_t = shear_modulus * polar / length
+    k_b = loading.bending_factor * micro.E_b * inertia / length  # the moment this engine applies
     c, tan_phi = micro.c_b, micro.tan_phi_b
     critical = (c * area / tan_phi, c * area, c * polar / radius, c * inertia / (radius * tan_phi))
     contact_k = math.pi * micro.E_b * float(spheres.radii.mean()) / 2
@@ -141,7 +149,7 @@ read_data       {data_file} extra/special/per/atom 64
 neighbor        {skin:.6g} bin
 neigh_modify    delay 0 every 1 check yes
 special_bonds   lj 0.0 1.0 1.0 coul 1.0 1.0 1.0
-pair_style      gran/hooke/history {contact_k:.10g} {2 * contact_k / 7:.10g} 0.0 0.0 {friction} 0
+pair_style      gran/hooke/history {contact_k:.10g} {2 * contact_k / 7:.10g} 0.0 0.0 {loading.friction} 0
 pair_coeff      * *
 bond_style      bpm/rotational smooth no
 bond_coeff      1 {coefficients} 0.0 0.0 0.0 0.0
@@ -150,8 +158,8 @@ region          top_layer block INF INF INF INF {z_hi - r_max:.10g} INF
 region          bottom_layer block INF INF INF INF INF {z_lo + r_max:.10g}
 group           top region top_layer
 group           bottom region bottom_layer
-velocity        top set 0 0 {-speed}
-velocity        bottom set 0 0 {speed}
+velocity        top set 0 0 {-loading.platen_speed}
+velocity        bottom set 0 0 {loading.platen_speed}
 fix             drive_top top setforce 0 0 0
 fix             drive_bottom bottom setforce 0 0 0
 compute         bonds_now all nbond/atom
@@ -160,65 +168,97 @@ thermo_style    custom step c_bonds f_drive_top[3] f_drive_bottom[3]
 thermo          500
 timestep        {dt:.10g}
 run             {WARM_UP_STEPS}
-run             {TIMED_STEPS}
+run             {timed_steps}
 """
 
 
-def run_lammps(folder: Path, spheres: BondedSpheres, dt: float, loading: Loading) -> dict:
+def run_lammps(
+    folder: Path,
+    spheres: BondedSpheres,
+    dt: float,
+    loading: Loading,
+    timed_steps: int = TIMED_STEPS,
+) -> dict:
     """LAMMPS' cost per particle-step over its timed run; its bonds at the
     start and the end, and the axial force on the top and bottom layers at
-    the end (what holds them to the platen speed)."""
+    the end (what holds them to the platen speed).  Refused in one line if
+    LAMMPS fails, or if a bond breaks: the window is meant to be elastic."""
     folder.mkdir(parents=True, exist_ok=True)
     write_lammps_data(folder / "sample.lmp", spheres)
-    write_text(
-        folder / "in.bpm",
-        lammps_deck(spheres, "sample.lmp", dt, loading.platen_speed, loading.friction),
-    )
+    write_text(folder / "in.bpm", lammps_deck(spheres, "sample.lmp", dt, loading, timed_steps))
+    log = folder / "log.lammps"
+    log.unlink(missing_ok=True)  # an earlier run's log must not speak for this one
     run = subprocess.run(
-        [str(lammps_binary()), "-in", "in.bpm", "-log", "log.lammps", "-screen", "none"],
+        [str(lammps_binary()), "-in", "in.bpm", "-log", log.name, "-screen", "none"],
         cwd=folder,
         capture_output=True,
         text=True,
     )
-    log = folder / "log.lammps"
     text = log.read_text() if log.exists() else ""
     if run.returncode != 0:
-        last = (re.findall(r"ERROR.*", text) or [run.stderr.strip() or "no log"])[-1]
+        last = (re.findall(r"ERROR.*", text) or run.stderr.strip().splitlines() or ["no log"])[-1]
         raise LammpsError(f"LAMMPS failed in {folder}: {last}")
     loops = [float(t) for t in re.findall(r"Loop time of ([0-9.eE+-]+) on", text)]
     number = r"\s+([0-9.eE+-]+)"
     thermo = [
         [float(v) for v in row] for row in re.findall(rf"^\s*\d+{number * 3}\s*$", text, re.M)
     ]
+    if not loops or not thermo:
+        raise LammpsError(f"LAMMPS wrote no loop times or thermo rows in {log}")
+    # nbond/atom counts each bond at both its atoms
+    bonds_at_start, bonds_at_end = thermo[0][0] / 2, thermo[-1][0] / 2
+    if not bonds_at_start == bonds_at_end == len(spheres.bonds):
+        raise LammpsError(
+            f"LAMMPS held {bonds_at_start:g} then {bonds_at_end:g} of the sample's "
+            f"{len(spheres.bonds)} bonds in {folder}: the timed window is not elastic"
+        )
     particles = len(spheres.radii)
     return {
         "particles": particles,
-        # nbond/atom counts each bond at both its atoms
-        "bonds_at_start": thermo[0][0] / 2,
-        "bonds_at_end": thermo[-1][0] / 2,
+        "timed_steps": timed_steps,
+        "bonds_at_start": bonds_at_start,
+        "bonds_at_end": bonds_at_end,
         "axial_force_top_N": thermo[-1][1],
         "axial_force_bottom_N": thermo[-1][2],
-        "us_per_particle_step": round(1e6 * loops[-1] / (TIMED_STEPS * particles), 4),
+        "us_per_particle_step": round(1e6 * loops[-1] / (timed_steps * particles), 4),
     }
 
 
-def critical_and_used_step(log: Path) -> tuple[float, float]:
-    found = re.search(r"failcast: critical time step (\S+) s, dt (\S+) s", log.read_text())
-    return float(found.group(1)), float(found.group(2))
+def used_step(log: Path) -> float:
+    """The time step an engine run used, from the line its deck prints."""
+    found = re.search(r"failcast: critical time step \S+ s, dt (\S+) s", log.read_text())
+    if found is None:
+        raise EngineError(f"{log} does not say which time step the run used")
+    return float(found.group(1))
 
 
 def lammps_benchmark(folder: Path, rounds: int) -> dict:
     """Per round, this engine's cost per particle-step before the peak and
     LAMMPS' before any break, run at once on a core each, and their ratio
     (this engine over LAMMPS); the ratio's range over the rounds."""
+    if rounds < 1:
+        raise ValueError(f"--rounds must be at least 1, got {rounds}")
     folder.mkdir(parents=True, exist_ok=True)
     sample_file = folder / "hold_out.data"
     pack_sample(HOLD_OUT_CYLINDER, sample_file)
     spheres = read_data_file(sample_file)
     loading = Loading()
-    lammps_binary()  # installed before any timing
-    probe = loop_costs(folder / "probe", loading, None, sample_file)
-    _, dt = critical_and_used_step(folder / "probe" / "in.compression.log")
+    particles = len(spheres.radii)
+
+    def ours_in(run_folder: Path) -> dict:
+        return loop_costs(run_folder, loading, None, sample_file, HOLD_OUT_CYLINDER)
+
+    # each alone first: the engine's time step, and as many LAMMPS steps as
+    # last as long as the engine's steps before the peak
+    probe = ours_in(folder / "probe")
+    dt = used_step(folder / "probe" / "in.compression.log")
+    lammps_probe = run_lammps(folder / "lammps_probe", spheres, dt, loading)
+    before_peak_s = (
+        1e-6 * probe["us_per_particle_step_before_peak"] * probe["peak_step"] * particles
+    )
+    timed_steps = math.ceil(
+        before_peak_s / (1e-6 * lammps_probe["us_per_particle_step"] * particles)
+    )
     cores = two_cores("the LAMMPS comparison")
 
     def pinned(core: int, work):
@@ -229,15 +269,13 @@ def lammps_benchmark(folder: Path, rounds: int) -> dict:
     for number in range(rounds):
         ours_core, theirs_core = cores if number % 2 == 0 else cores[::-1]
         with ThreadPoolExecutor(max_workers=2) as pool:
-            ours = pool.submit(
-                pinned,
-                ours_core,
-                lambda: loop_costs(folder / f"round{number}_this", loading, None, sample_file),
-            )
+            ours = pool.submit(pinned, ours_core, lambda: ours_in(folder / f"round{number}_this"))
             theirs = pool.submit(
                 pinned,
                 theirs_core,
-                lambda: run_lammps(folder / f"round{number}_lammps", spheres, dt, loading),
+                lambda: run_lammps(
+                    folder / f"round{number}_lammps", spheres, dt, loading, timed_steps
+                ),
             )
             ours, theirs = ours.result(), theirs.result()
         this_cost = ours["us_per_particle_step_before_peak"]
@@ -247,8 +285,6 @@ def lammps_benchmark(folder: Path, rounds: int) -> dict:
                 "lammps_core": theirs_core,
                 "this_us_per_particle_step_before_peak": this_cost,
                 "lammps_us_per_particle_step": theirs["us_per_particle_step"],
-                "lammps_bonds_at_start": theirs["bonds_at_start"],
-                "lammps_bonds_at_end": theirs["bonds_at_end"],
                 "lammps_axial_force_top_N": theirs["axial_force_top_N"],
                 "lammps_axial_force_bottom_N": theirs["axial_force_bottom_N"],
                 "cost_ratio": round(this_cost / theirs["us_per_particle_step"], 3),
@@ -257,9 +293,11 @@ def lammps_benchmark(folder: Path, rounds: int) -> dict:
     ratios = [r["cost_ratio"] for r in per_round]
     return {
         "sample": dataclasses.asdict(HOLD_OUT_CYLINDER),
-        "particles": probe["particles"],
-        "bonds": probe["bonds"],
+        "particles": particles,
+        "bonds": len(spheres.bonds),
         "dt_s": dt,
+        "peak_step": probe["peak_step"],
+        "lammps_timed_steps": timed_steps,
         "lammps": LAMMPS_PACKAGE,
         "engine": str(engine.binary_path()),
         "rounds": per_round,
