@@ -97,6 +97,7 @@ def loop_costs(
         "bonds": result.summary["bonds"],
         "steps": result.summary["steps"],
         "peak_step": peak,
+        "time_step_s": result.summary["time_step"],
         "wall_time_s": round(result.summary["wall_time"], 2),
         "us_per_particle_step_before_peak": round(cost_per_particle_step(before), 4),
         "us_per_particle_step_after_peak": round(cost_per_particle_step(after), 4),
@@ -145,9 +146,7 @@ def side_by_side(
     both printed bitwise the same checkpoints; and the ratios' range."""
     cores = two_cores("side-by-side runs")
 
-    def pinned(run_folder: Path, binary: Path | None, core: int, loading: Loading) -> dict:
-        # the affinity of this thread, which the engine's process inherits
-        os.sched_setaffinity(0, {core})
+    def costs(run_folder: Path, binary: Path | None, loading: Loading) -> dict:
         if deck is not None:
             return deck_costs(deck, run_folder, binary)
         return loop_costs(run_folder, loading, binary, sample_file)
@@ -157,10 +156,11 @@ def side_by_side(
     for number in range(rounds):
         cores_now = cores if number % 2 == 0 else cores[::-1]
         folders = folder / f"round{number}_baseline", folder / f"round{number}_this"
-        with ThreadPoolExecutor(max_workers=2) as pool:
-            theirs = pool.submit(pinned, folders[0], baseline, cores_now[0], loadings[0])
-            ours = pool.submit(pinned, folders[1], None, cores_now[1], loadings[1])
-            theirs, ours = theirs.result(), ours.result()
+        theirs, ours = at_once_on(
+            cores_now,
+            lambda: costs(folders[0], baseline, loadings[0]),
+            lambda: costs(folders[1], None, loadings[1]),
+        )
         row = {
             "baseline_core": cores_now[0],
             "this_core": cores_now[1],
@@ -216,6 +216,20 @@ def catalogue_benchmark(folder: Path, rounds: int) -> dict:
         },
         "breaks_recorded": len(pd.read_parquet(folder / "round0_this" / "breaks.parquet")),
     }
+
+
+def at_once_on(cores: list[int], first, second) -> tuple:
+    """``first()`` and ``second()`` run at the same time, each in a thread pinned
+    to its core of ``cores`` (an engine process started there inherits it):
+    their results."""
+
+    def pinned(core: int, work):
+        os.sched_setaffinity(0, {core})
+        return work()
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        started = [pool.submit(pinned, core, work) for core, work in zip(cores, (first, second))]
+        return tuple(future.result() for future in started)
 
 
 def two_cores(what: str) -> list[int]:

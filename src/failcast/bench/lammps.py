@@ -17,27 +17,26 @@ long as this engine's steps before the peak (timed in a run of each alone).
 LAMMPS comes from the package index's ``lammps`` wheel (packaged outside the
 LAMMPS project, with MPICH's wheel), which the benchmark installs on first
 use into a virtual environment of its own, ``.cache/lammps`` beside the
-engine's cache: MPICH must stay off the PATH whose Open MPI the engine uses.  That build is generic x86-64; this engine
-is built for the host's instruction set (``failcast-engine``).
+engine's cache: MPICH must stay off the PATH whose Open MPI the engine uses.
+That build is generic x86-64; this engine is built for the host's
+instruction set (``failcast-engine``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import os
 import re
 import statistics
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from failcast import engine
 from failcast.atomic import write_text
-from failcast.bench.engine import loop_costs, two_cores
+from failcast.bench.engine import at_once_on, loop_costs, two_cores
 from failcast.bench.samples import DENSE_CYLINDER, DENSE_ROCK
 from failcast.datafile import BondedSpheres, read_data_file
 from failcast.engine.builder import CACHE_DIR, EngineError
@@ -123,7 +122,8 @@ def lammps_deck(
     ESyS-Particle's critical loads; LAMMPS sums the four load ratios where
     this engine tests Mohr-Coulomb), and no damping."""
     micro = DENSE_ROCK
-    length = float(bond_lengths(spheres).mean())
+    lengths = bond_lengths(spheres)
+    length = float(lengths.mean())
     radius = 0.5 * length  # ESyS-Particle's bond radius, half the rest length
     area, inertia = math.pi * radius**2, 0.25 * math.pi * radius**4
     polar = 2 * inertia
@@ -136,7 +136,7 @@ def lammps_deck(
     contact_k = math.pi * micro.E_b * float(spheres.radii.mean()) / 2
     r_max = float(spheres.radii.max())
     skin = 0.25 * r_max
-    cutoff = max(float(bond_lengths(spheres).max()), 2 * r_max) + 2 * skin
+    cutoff = max(float(lengths.max()), 2 * r_max) + 2 * skin
     z_lo, z_hi = spheres.positions[:, 2].min(), spheres.positions[:, 2].max()
     coefficients = " ".join(f"{v:.10g}" for v in (k_n, k_s, k_t, k_b, *critical))
     return f"""\
@@ -224,14 +224,6 @@ def run_lammps(
     }
 
 
-def used_step(log: Path) -> float:
-    """The time step an engine run used, from the line its deck prints."""
-    found = re.search(r"failcast: critical time step \S+ s, dt (\S+) s", log.read_text())
-    if found is None:
-        raise EngineError(f"{log} does not say which time step the run used")
-    return float(found.group(1))
-
-
 def lammps_benchmark(folder: Path, rounds: int) -> dict:
     """Per round, this engine's cost per particle-step before the peak and
     LAMMPS' before any break, run at once on a core each, and their ratio
@@ -249,35 +241,25 @@ def lammps_benchmark(folder: Path, rounds: int) -> dict:
         return loop_costs(run_folder, loading, None, sample_file, HOLD_OUT_CYLINDER)
 
     # each alone first: the engine's time step, and as many LAMMPS steps as
-    # last as long as the engine's steps before the peak
+    # take as long as the engine's steps before the peak (same particles)
     probe = ours_in(folder / "probe")
-    dt = used_step(folder / "probe" / "in.compression.log")
+    dt = probe["time_step_s"]
     lammps_probe = run_lammps(folder / "lammps_probe", spheres, dt, loading)
-    before_peak_s = (
-        1e-6 * probe["us_per_particle_step_before_peak"] * probe["peak_step"] * particles
-    )
     timed_steps = math.ceil(
-        before_peak_s / (1e-6 * lammps_probe["us_per_particle_step"] * particles)
+        probe["us_per_particle_step_before_peak"]
+        * probe["peak_step"]
+        / lammps_probe["us_per_particle_step"]
     )
     cores = two_cores("the LAMMPS comparison")
-
-    def pinned(core: int, work):
-        os.sched_setaffinity(0, {core})  # inherited by the engine's process
-        return work()
 
     per_round = []
     for number in range(rounds):
         ours_core, theirs_core = cores if number % 2 == 0 else cores[::-1]
-        with ThreadPoolExecutor(max_workers=2) as pool:
-            ours = pool.submit(pinned, ours_core, lambda: ours_in(folder / f"round{number}_this"))
-            theirs = pool.submit(
-                pinned,
-                theirs_core,
-                lambda: run_lammps(
-                    folder / f"round{number}_lammps", spheres, dt, loading, timed_steps
-                ),
-            )
-            ours, theirs = ours.result(), theirs.result()
+        ours, theirs = at_once_on(
+            [ours_core, theirs_core],
+            lambda: ours_in(folder / f"round{number}_this"),
+            lambda: run_lammps(folder / f"round{number}_lammps", spheres, dt, loading, timed_steps),
+        )
         this_cost = ours["us_per_particle_step_before_peak"]
         per_round.append(
             {
