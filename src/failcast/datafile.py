@@ -3,7 +3,9 @@
 Atom lines are ``id type x y z diameter density molecule``, every particle of
 type 1 (further declared types are walls' materials); bonds are listed
 once each in a ``Bonds`` section (read_data stores them on both atoms under
-``newton off``).  Files are written atomically.
+``newton off``).  The same spheres can be written for LAMMPS' atom style
+``bpm/sphere`` (``id type molecule diameter density x y z``), which the
+benchmark against LAMMPS BPM reads.  Files are written atomically.
 """
 
 from __future__ import annotations
@@ -25,15 +27,36 @@ class BondedSpheres:
     box: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
 
 
+def _granular_row(index: int, x: float, y: float, z: float, diameter: float, density: float):
+    return f"{index} 1 {x:.17g} {y:.17g} {z:.17g} {diameter:.17g} {density:.17g} 1"
+
+
+def _bpm_sphere_row(index: int, x: float, y: float, z: float, diameter: float, density: float):
+    return f"{index} 1 1 {diameter:.17g} {density:.17g} {x:.17g} {y:.17g} {z:.17g}"
+
+
+# per atom style: the engine named on the title line, the Atoms section's title, a row
+ATOM_STYLES = {
+    "granular": ("LIGGGHTS", "Atoms", _granular_row),
+    "bpm/sphere": ("LAMMPS", "Atoms # bpm/sphere", _bpm_sphere_row),
+}
+
+
 def write_data_file(
-    path: Path, spheres: BondedSpheres, title: str = "bonded spheres", atom_types: int = 1
+    path: Path,
+    spheres: BondedSpheres,
+    title: str = "bonded spheres",
+    atom_types: int = 1,
+    atom_style: str = "granular",
 ) -> None:
     """Write ``spheres`` as a data file declaring ``atom_types`` atom types (every
-    property per type then needs that many values)."""
+    property per type then needs that many values), its atoms in ``atom_style``
+    (a key of ``ATOM_STYLES``)."""
+    engine, atoms_title, row = ATOM_STYLES[atom_style]
     positions = np.asarray(spheres.positions, dtype=float)
     bonds = np.asarray(spheres.bonds, dtype=int).reshape(-1, 2)
     lines = [
-        f"LIGGGHTS data file: {title}, {len(positions)} particles, {len(bonds)} bonds (failcast)",
+        f"{engine} data file: {title}, {len(positions)} particles, {len(bonds)} bonds (failcast)",
         "",
         f"{len(positions)} atoms",
         f"{len(bonds)} bonds",
@@ -43,12 +66,9 @@ def write_data_file(
     ]
     for (lo, hi), axis in zip(spheres.box, "xyz"):
         lines.append(f"{lo:.17g} {hi:.17g} {axis}lo {axis}hi")
-    lines += ["", "Atoms", ""]
-    for index, (position, radius) in enumerate(zip(positions, spheres.radii), start=1):
-        x, y, z = position
-        lines.append(
-            f"{index} 1 {x:.17g} {y:.17g} {z:.17g} {2 * radius:.17g} {spheres.density:.17g} 1"
-        )
+    lines += ["", atoms_title, ""]
+    for index, ((x, y, z), radius) in enumerate(zip(positions, spheres.radii), start=1):
+        lines.append(row(index, x, y, z, 2 * radius, spheres.density))
     if len(bonds):  # LIGGGHTS rejects an empty Bonds section
         lines += ["", "Bonds", ""]
         lines += [f"{n} 1 {i + 1} {j + 1}" for n, (i, j) in enumerate(bonds, start=1)]

@@ -38,7 +38,7 @@ from failcast import engine
 from failcast.atomic import write_text
 from failcast.bench.engine import at_once_on, loop_costs, two_cores
 from failcast.bench.samples import DENSE_CYLINDER, DENSE_ROCK
-from failcast.datafile import BondedSpheres, read_data_file
+from failcast.datafile import BondedSpheres, read_data_file, write_data_file
 from failcast.engine.builder import CACHE_DIR, EngineError
 from failcast.parameters import Loading
 from failcast.simulation import pack_sample
@@ -83,31 +83,6 @@ def lammps_binary() -> Path:
 def bond_lengths(spheres: BondedSpheres) -> np.ndarray:
     i, j = spheres.bonds.T
     return np.linalg.norm(spheres.positions[j] - spheres.positions[i], axis=1)
-
-
-def write_lammps_data(path: Path, spheres: BondedSpheres) -> None:
-    """The sample as a LAMMPS data file of atom style bpm/sphere: ``id type
-    molecule diameter density x y z``, the bonds once each."""
-    lines = [
-        "LAMMPS data file: failcast sample for bond_style bpm/rotational",
-        "",
-        f"{len(spheres.radii)} atoms",
-        f"{len(spheres.bonds)} bonds",
-        "1 atom types",
-        "1 bond types",
-        "",
-    ]
-    for (lo, hi), axis in zip(spheres.box, "xyz"):
-        lines.append(f"{lo:.17g} {hi:.17g} {axis}lo {axis}hi")
-    lines += ["", "Atoms # bpm/sphere", ""]
-    for index, (position, radius) in enumerate(zip(spheres.positions, spheres.radii), start=1):
-        x, y, z = position
-        lines.append(
-            f"{index} 1 1 {2 * radius:.17g} {spheres.density:.17g} {x:.17g} {y:.17g} {z:.17g}"
-        )
-    lines += ["", "Bonds", ""]
-    lines += [f"{n} 1 {i + 1} {j + 1}" for n, (i, j) in enumerate(spheres.bonds, start=1)]
-    write_text(path, "\n".join(lines) + "\n")
 
 
 def lammps_deck(
@@ -184,7 +159,7 @@ def run_lammps(
     the end (what holds them to the platen speed).  Refused in one line if
     LAMMPS fails, or if a bond breaks: the window is meant to be elastic."""
     folder.mkdir(parents=True, exist_ok=True)
-    write_lammps_data(folder / "sample.lmp", spheres)
+    write_data_file(folder / "sample.lmp", spheres, "hold-out sample", atom_style="bpm/sphere")
     write_text(folder / "in.bpm", lammps_deck(spheres, "sample.lmp", dt, loading, timed_steps))
     log = folder / "log.lammps"
     log.unlink(missing_ok=True)  # an earlier run's log must not speak for this one
