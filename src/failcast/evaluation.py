@@ -70,24 +70,6 @@ class Learner:
     def is_clock(self) -> bool:
         return not self.features
 
-    def fit(self, rows: pd.DataFrame, seed: int, n_jobs: int = 1):
-        """The fitted learner (a forest grows on ``n_jobs`` threads and predicts on one)."""
-        if self.is_clock:
-            return RockClock().fit(rows, self.target)
-        return _Forest(
-            learning.fitted(self.params, rows, self.features, self.target, seed, n_jobs),
-            self.features,
-        )
-
-
-@dataclass(frozen=True)
-class _Forest:
-    forest: object
-    features: tuple
-
-    def predict_rows(self, rows: pd.DataFrame) -> np.ndarray:
-        return self.forest.predict(rows[list(self.features)])
-
 
 def learners(feature_sets: list[str], params: dict[str, dict]) -> list[Learner]:
     """The learners of an evaluation: per paper target, a forest on each named feature
@@ -123,20 +105,36 @@ def protocol_splits(protocol: str, training: pd.DataFrame, folds: int) -> list:
     ]
 
 
-def _predicted_rows(
-    learner: Learner,
-    fit_rows,
-    rows,
-    settings: learning.LearningSettings,
-    protocol: str,
-    model: learning.TrainedModel | None = None,
-) -> pd.DataFrame:
-    """``rows`` predicted by ``learner`` fitted on ``fit_rows``, or by ``model``'s own
-    forest when it is that fit (``own_model``)."""
-    if model is None:
-        predicted = learner.fit(fit_rows, settings.seed, settings.n_jobs).predict_rows(rows)
-    else:
-        predicted = model.predict(rows)
+def _predicted(tasks: list, settings: learning.LearningSettings) -> list[np.ndarray]:
+    """Each ``(learner, fit rows, rows, model)`` task's predictions of its rows: by
+    ``model``, the learner's own trained fit (``own_model``), where there is one, or
+    else by the learner fitted on the fit rows.  The forests of all the tasks grow
+    together, one per process (``learning.forest_predictions``), so that two
+    processes stay busy: a forest's threads share too little work."""
+    grown = [
+        index
+        for index, (learner, _, _, model) in enumerate(tasks)
+        if model is None and not learner.is_clock
+    ]
+    forests = []
+    for index in grown:
+        learner, fit_rows, rows, _ = tasks[index]
+        features = list(learner.features)
+        y_fit = fit_rows[learner.target].to_numpy(dtype=float)
+        forests.append((learner.params, fit_rows[features], y_fit, rows[features]))
+    predicted = dict(
+        zip(grown, learning.forest_predictions(forests, settings.seed, settings.n_jobs))
+    )
+    for index, (learner, fit_rows, rows, model) in enumerate(tasks):
+        if model is not None:
+            predicted[index] = model.predict(rows)
+        elif learner.is_clock:
+            predicted[index] = RockClock().fit(fit_rows, learner.target).predict_rows(rows)
+    return [predicted[index] for index in range(len(tasks))]
+
+
+def _prediction_frame(learner: Learner, rows, predicted, protocol: str) -> pd.DataFrame:
+    """``rows`` and ``learner``'s predictions of them, both in the paper's units."""
     scored_as = learner.scored_as
     return pd.DataFrame(
         {
@@ -184,23 +182,26 @@ def predictions(
     that is one of the trained ``models`` predicts the verification runs with that
     model's forest."""
     train = evaluation_rows(training)
-    parts = []
+    tasks, protocol_of = [], []
     for protocol in protocols:
         if protocol == "verification":
             tests = evaluation_rows(verification)
-            for learner in chosen:
-                model = own_model(models, learner, train, settings)
-                parts.append(_predicted_rows(learner, train, tests, settings, protocol, model))
-            continue
-        pairs = [
-            (train.iloc[fit], train.iloc[test])
-            for fit, test in protocol_splits(protocol, train, settings.folds)
-        ]
-        for learner in chosen:
-            parts += [
-                _predicted_rows(learner, fit_rows, rows, settings, protocol)
-                for fit_rows, rows in pairs
+            tasks += [
+                (learner, train, tests, own_model(models, learner, train, settings))
+                for learner in chosen
             ]
+        else:
+            pairs = [
+                (train.iloc[fit], train.iloc[test])
+                for fit, test in protocol_splits(protocol, train, settings.folds)
+            ]
+            tasks += [(learner, fit, rows, None) for learner in chosen for fit, rows in pairs]
+        protocol_of += [protocol] * (len(tasks) - len(protocol_of))
+    predicted = _predicted(tasks, settings)
+    parts = [
+        _prediction_frame(task[0], task[2], values, protocol)
+        for task, values, protocol in zip(tasks, predicted, protocol_of)
+    ]
     return pd.concat(parts, ignore_index=True)
 
 
@@ -285,7 +286,7 @@ def test_set_scores(
     as mean and standard deviation (ddof 1).  A learner that is one of the
     trained ``models`` takes that model's own scores of the same splits."""
     train = evaluation_rows(training)
-    rows = []
+    entries, tasks = [], []  # per (protocol, learner): its own model, or its splits' tasks
     for protocol, chosen in chosen_by_protocol.items():
         splits = [
             learning.holdout_split(train, protocol, settings, seed=settings.seed + repeat)
@@ -293,26 +294,30 @@ def test_set_scores(
         ]
         for learner in chosen:
             model = own_model(models, learner, train, settings, protocol)
+            first = len(tasks)
             if model is None:
-                scores = _split_scores(learner, train, splits, settings, protocol)
-            else:
-                scores = model.test_scores[list(learning.METRICS)].to_dict("records")
-            row = {"protocol": protocol, "scored_as": learner.scored_as}
-            row.update({"learner": learner.name, "target": learner.target})
-            for name in learning.METRICS:
-                mean, std = learning.mean_std([score[name] for score in scores])
-                row[f"test {name.upper()}"] = learning.formatted_mean_std(mean, std)
-                row[f"test_{name}_mean"], row[f"test_{name}_std"] = mean, std
-            rows.append(row)
+                tasks += [
+                    (learner, train.iloc[fit], train.iloc[test], None) for fit, test in splits
+                ]
+            entries.append((protocol, learner, model, range(first, len(tasks))))
+    predicted = _predicted(tasks, settings)
+    rows = []
+    for protocol, learner, model, positions in entries:
+        if model is None:
+            frames = [
+                _prediction_frame(learner, tasks[i][2], predicted[i], protocol) for i in positions
+            ]
+            scores = [learning.metrics_of(frame.actual, frame.predicted) for frame in frames]
+        else:
+            scores = model.test_scores[list(learning.METRICS)].to_dict("records")
+        row = {"protocol": protocol, "scored_as": learner.scored_as}
+        row.update({"learner": learner.name, "target": learner.target})
+        for name in learning.METRICS:
+            mean, std = learning.mean_std([score[name] for score in scores])
+            row[f"test {name.upper()}"] = learning.formatted_mean_std(mean, std)
+            row[f"test_{name}_mean"], row[f"test_{name}_std"] = mean, std
+        rows.append(row)
     return pd.DataFrame(rows)
-
-
-def _split_scores(learner: Learner, train, splits, settings, protocol: str) -> list[dict]:
-    scores = []
-    for fit, test in splits:
-        part = _predicted_rows(learner, train.iloc[fit], train.iloc[test], settings, protocol)
-        scores.append(learning.metrics_of(part.actual, part.predicted))
-    return scores
 
 
 def evaluate(

@@ -66,21 +66,29 @@ def predictions_as_forest_grows(
     return predicted
 
 
+def forest_predictions(tasks: list, seed: int, n_jobs: int) -> list:
+    """For each ``(params, X_fit, y_fit, X_predict)`` task, the predictions of
+    ``X_predict`` by a seeded forest of ``params`` fitted on ``X_fit, y_fit``.  The
+    forests grow one per process, ``n_jobs`` at a time: many small forests keep two
+    processes busier than two threads share one forest.  Each predicts on one
+    thread, so its predictions are those of ``fitted``'s forest."""
+    grown = joblib.Parallel(n_jobs=n_jobs)(
+        joblib.delayed(predictions_as_forest_grows)(
+            params, [tree_count(params)], seed, X_fit, y_fit, X_predict
+        )
+        for params, X_fit, y_fit, X_predict in tasks
+    )
+    return [per_size[0] for per_size in grown]
+
+
 def split_predictions(
     df: pd.DataFrame, target: str, params: dict, features, splits: list, settings: LearningSettings
 ) -> list:
     """For each (fit, predict) position pair, the predictions of the ``predict`` rows
-    by a forest of ``params`` fitted on the ``fit`` rows.  The forests grow one
-    per process, ``settings.n_jobs`` at a time: many small forests keep two
-    processes busier than two threads share one forest."""
+    by a forest of ``params`` fitted on the ``fit`` rows (``forest_predictions``)."""
     X, y = df[list(features)], df[target].to_numpy(dtype=float)
-    grown = joblib.Parallel(n_jobs=settings.n_jobs)(
-        joblib.delayed(predictions_as_forest_grows)(
-            params, [tree_count(params)], settings.seed, X.iloc[fit], y[fit], X.iloc[predict]
-        )
-        for fit, predict in splits
-    )
-    return [per_size[0] for per_size in grown]
+    tasks = [(params, X.iloc[fit], y[fit], X.iloc[predict]) for fit, predict in splits]
+    return forest_predictions(tasks, settings.seed, settings.n_jobs)
 
 
 def repeated_split_scores(
