@@ -29,7 +29,7 @@ import math
 from failcast import study
 from failcast.calibration_steps import KNOBS
 from failcast.parameters import STABLE_DT_FRACTION, Loading
-from failcast.sample_size import CRITICAL_STRAIN, cost_text, estimated_particles, estimated_steps
+from failcast.sample_size import cost_text, estimated_particles, estimated_rock_steps
 from failcast.schema import schema
 from failcast.validation import size_effect, tradeoff
 
@@ -262,9 +262,7 @@ def samples_stay_below_the_particle_limit(config: dict) -> list[str]:
         particles = estimated_particles(geometry)
         if particles <= limit:
             continue
-        rock = config["rocks"][rock_id]
-        strain = rock["laboratory"].get("critical_strain", [CRITICAL_STRAIN])
-        steps = estimated_steps(geometry, rock["micro"]["E_b"], config["loading"], max(strain))
+        steps = estimated_rock_steps(config["rocks"][rock_id], geometry, config["loading"])
         problems.append(
             f"{key}: an estimated {particles:,} particles ({cost_text(particles, steps)}) "
             f"are more than sample.max_particles {limit!r}: enlarge the grains or shrink "

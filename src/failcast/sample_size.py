@@ -67,6 +67,13 @@ def estimated_steps(
     return min(round(steps), loading["max_steps"])
 
 
+def estimated_rock_steps(rock: dict, geometry: dict, loading: dict) -> int:
+    """``estimated_steps`` of a config's rock packed as ``geometry``, to the top of its
+    laboratory critical strain."""
+    strain = rock["laboratory"].get("critical_strain", [CRITICAL_STRAIN])
+    return estimated_steps(geometry, rock["micro"]["E_b"], loading, max(strain))
+
+
 def cost_text(particles: int, steps: int) -> str:
     """What one run of ``particles`` for ``steps`` steps costs, in words."""
     hours = particles * steps * SECONDS_PER_PARTICLE_STEP / 3600

@@ -10,6 +10,7 @@ rule calibrate:
         "logs/calibrate/{rock}.log",
     benchmark:
         "benchmarks/calibrate/{rock}.tsv"
+    priority: longest_first
     params:
         rock=calibrated_rock,
         calibration=calibration_settings(),

@@ -16,7 +16,7 @@ if failcast.REPO_ROOT != CHECKOUT:
     )
 
 from failcast import config as configuration
-from failcast import digests, engine, startup, study
+from failcast import digests, engine, sample_size, startup, study
 from failcast.validation import size_effect, tradeoff
 from failcast.calibration_steps import KNOBS
 from failcast.calibration import STUDY_REPORT as CALIBRATION_REPORT
@@ -163,6 +163,17 @@ def calibrated_rock(wildcards):
 
 def planned_run(wildcards):
     return RUNS[wildcards.design][wildcards.run]
+
+
+def longest_first(wildcards):
+    """A rock's jobs' priority: its estimated particle-steps per run, in millions.
+    Of the jobs ready, the two workers start the longest first, so that they end
+    together."""
+    rock_id = wildcards.rock if hasattr(wildcards, "rock") else planned_run(wildcards).rock
+    rock = config["rocks"][rock_id]
+    geometry = rock["geometry"]
+    steps = sample_size.estimated_rock_steps(rock, geometry, config["loading"])
+    return sample_size.estimated_particles(geometry) * steps // 10**6
 
 
 def simulation_inputs(wildcards):

@@ -10,6 +10,7 @@ rule events:
         intervals="results/{design}/runs/{run}/event_intervals.parquet",
     log:
         "logs/events/{design}/{run}.log",
+    priority: longest_first
     params:
         events=event_settings(),
         youngs_modulus=run_laboratory_modulus,

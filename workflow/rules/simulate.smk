@@ -9,6 +9,7 @@ rule pack:
         "logs/pack/{rock}_seed{seed}.log",
     benchmark:
         "benchmarks/pack/{rock}_seed{seed}.tsv"
+    priority: longest_first
     params:
         geometry=rock_geometry,
         sample=sample_settings(),
@@ -30,6 +31,7 @@ rule simulate:
         "benchmarks/simulate/{design}/{run}.tsv"
     wildcard_constraints:
         run="|".join(PLAIN_RUNS),
+    priority: longest_first
     resources:
         tasks=1,
         mpi="mpirun",
