@@ -172,3 +172,30 @@ def test_the_evaluation_takes_the_models_own_forests_and_scores_to_the_bit():
     # the same runs and row count, another target: a failure defined elsewhere
     relabelled = train.assign(time_to_failure_ms=train.time_to_failure_ms + 1.0)
     assert evaluation.own_model(models, paper[1], relabelled, settings) is None
+
+
+def test_the_evaluation_s_forests_grown_in_two_processes_predict_as_in_one():
+    """The evaluation grows all its forests together, one per process: under every
+    protocol and in the test-set scores, two processes give every bit one gives."""
+    from test_learning import TINY, synthetic_runs
+
+    training = synthetic_runs().assign(kind="training")
+    verification = synthetic_runs(4, seed=1, split="verification").assign(kind="verification")
+    alone = dataclasses.replace(TINY, rows="until_failure")
+    two = dataclasses.replace(alone, n_jobs=2)
+    params = {target: {"n_estimators": 12, "min_samples_leaf": 2} for target in learning.TARGETS}
+    chosen = evaluation.learners(["paper"], params)
+    protocols = ["verification", "held-out runs", "leave one rock out"]
+    predicted = evaluation.predictions(training, verification, chosen, protocols, two)
+    assert set(predicted.protocol) == set(protocols)
+    pd.testing.assert_frame_equal(
+        predicted,
+        evaluation.predictions(training, verification, chosen, protocols, alone),
+        check_exact=True,
+    )
+    by_protocol = {protocol: chosen for protocol in learning.PROTOCOLS}
+    pd.testing.assert_frame_equal(
+        evaluation.test_set_scores(training, by_protocol, two),
+        evaluation.test_set_scores(training, by_protocol, alone),
+        check_exact=True,
+    )

@@ -18,7 +18,8 @@ more than that:
   that report wall times;
 - PNG: the pixels (savefig metadata may differ), except plots whose axis is
   a run time (``VOLATILE_FILES``);
-- joblib (models, SHAP values): the arrays, parameters and scores they hold;
+- joblib (models, SHAP values): the arrays, parameters and scores they hold, but not
+  the number of processes they were fitted on;
 - LIGGGHTS logs and Snakemake's own files are left out (timings), and so is
   each design's ``environment.json`` (the machine and install it ran on).
 """
@@ -71,6 +72,10 @@ def _frame_digest(frame: pd.DataFrame) -> bytes:
     return repr((list(frame.columns), [str(t) for t in frame.dtypes])).encode() + values
 
 
+# the processes a model was fitted on say how it ran, not what it holds
+RUN_FIELDS = {"n_jobs"}
+
+
 def _object_digest(value) -> bytes:
     """Bytes standing for what a loaded joblib object holds."""
     if isinstance(value, pd.DataFrame):
@@ -84,7 +89,8 @@ def _object_digest(value) -> bytes:
     if isinstance(value, (list, tuple)):
         return b"".join(_object_digest(v) for v in value)
     if hasattr(value, "__dataclass_fields__"):
-        return _object_digest({name: getattr(value, name) for name in value.__dataclass_fields__})
+        fields = [name for name in value.__dataclass_fields__ if name not in RUN_FIELDS]
+        return _object_digest({name: getattr(value, name) for name in fields})
     if hasattr(value, "estimators_"):  # a fitted forest: its parameters and every tree
         trees = [t.tree_ for t in value.estimators_]
         return repr(sorted(value.get_params().items())).encode() + b"".join(
