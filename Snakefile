@@ -1,7 +1,7 @@
 # failcast: the whole study from config/config.yaml. Run: snakemake --cores 2
 from snakemake.utils import min_version
 
-min_version("8.10")
+min_version("9.17")  # a function as a rule's priority
 
 
 # the checkout's own config, wherever the working directory (--directory) is

@@ -109,8 +109,8 @@ def _predicted(tasks: list, settings: learning.LearningSettings) -> list[np.ndar
     """Each ``(learner, fit rows, rows, model)`` task's predictions of its rows: by
     ``model``, the learner's own trained fit (``own_model``), where there is one, or
     else by the learner fitted on the fit rows.  The forests of all the tasks grow
-    together, one per process (``learning.forest_predictions``), so that two
-    processes stay busy: a forest's threads share too little work."""
+    together, one per process (``learning.forest_predictions``), so that every
+    process stays busy: a forest's threads share too little work."""
     grown = [
         index
         for index, (learner, _, _, model) in enumerate(tasks)

@@ -166,14 +166,14 @@ def planned_run(wildcards):
 
 
 def longest_first(wildcards):
-    """A rock's jobs' priority: its estimated particle-steps per run, in millions.
-    Of the jobs ready, the two workers start the longest first, so that they end
-    together."""
+    """A rock's jobs' priority: its estimated particle-steps per run, in millions
+    (a float: the smoke study's rocks are all below one).  Of the jobs ready, the two
+    workers start the longest first, so that they end together."""
     rock_id = wildcards.rock if hasattr(wildcards, "rock") else planned_run(wildcards).rock
     rock = config["rocks"][rock_id]
     geometry = rock["geometry"]
     steps = sample_size.estimated_rock_steps(rock, geometry, config["loading"])
-    return sample_size.estimated_particles(geometry) * steps // 10**6
+    return sample_size.estimated_particles(geometry) * steps / 1e6
 
 
 def simulation_inputs(wildcards):
