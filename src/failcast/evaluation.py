@@ -106,31 +106,27 @@ def protocol_splits(protocol: str, training: pd.DataFrame, folds: int) -> list:
 
 
 def _predicted(tasks: list, settings: learning.LearningSettings) -> list[np.ndarray]:
-    """Each ``(learner, fit rows, rows, model)`` task's predictions of its rows: by
-    ``model``, the learner's own trained fit (``own_model``), where there is one, or
-    else by the learner fitted on the fit rows.  The forests of all the tasks grow
-    together, one per process (``learning.forest_predictions``), so that every
+    """Each ``(protocol, learner, fit rows, rows, model)`` task's predictions of its
+    rows: by ``model``, the learner's own trained fit (``own_model``), where there is
+    one, or else by the learner fitted on the fit rows.  The forests of all the tasks
+    grow together, one per process (``learning.forest_predictions``), so that every
     process stays busy: a forest's threads share too little work."""
-    grown = [
-        index
-        for index, (learner, _, _, model) in enumerate(tasks)
-        if model is None and not learner.is_clock
-    ]
-    forests = []
-    for index in grown:
-        learner, fit_rows, rows, _ = tasks[index]
-        features = list(learner.features)
-        y_fit = fit_rows[learner.target].to_numpy(dtype=float)
-        forests.append((learner.params, fit_rows[features], y_fit, rows[features]))
-    predicted = dict(
-        zip(grown, learning.forest_predictions(forests, settings.seed, settings.n_jobs))
-    )
-    for index, (learner, fit_rows, rows, model) in enumerate(tasks):
+    predicted, grown, forests = [None] * len(tasks), [], []
+    for index, (_, learner, fit_rows, rows, model) in enumerate(tasks):
         if model is not None:
             predicted[index] = model.predict(rows)
         elif learner.is_clock:
             predicted[index] = RockClock().fit(fit_rows, learner.target).predict_rows(rows)
-    return [predicted[index] for index in range(len(tasks))]
+        else:
+            features = list(learner.features)
+            y_fit = fit_rows[learner.target].to_numpy(dtype=float)
+            forests.append((learner.params, fit_rows[features], y_fit, rows[features]))
+            grown.append(index)
+    for index, values in zip(
+        grown, learning.forest_predictions(forests, settings.seed, settings.n_jobs)
+    ):
+        predicted[index] = values
+    return predicted
 
 
 def _prediction_frame(learner: Learner, rows, predicted, protocol: str) -> pd.DataFrame:
@@ -182,25 +178,23 @@ def predictions(
     that is one of the trained ``models`` predicts the verification runs with that
     model's forest."""
     train = evaluation_rows(training)
-    tasks, protocol_of = [], []
+    tasks = []
     for protocol in protocols:
         if protocol == "verification":
             tests = evaluation_rows(verification)
             tasks += [
-                (learner, train, tests, own_model(models, learner, train, settings))
+                (protocol, learner, train, tests, own_model(models, learner, train, settings))
                 for learner in chosen
             ]
-        else:
-            pairs = [
-                (train.iloc[fit], train.iloc[test])
-                for fit, test in protocol_splits(protocol, train, settings.folds)
-            ]
-            tasks += [(learner, fit, rows, None) for learner in chosen for fit, rows in pairs]
-        protocol_of += [protocol] * (len(tasks) - len(protocol_of))
-    predicted = _predicted(tasks, settings)
+            continue
+        pairs = [
+            (train.iloc[fit], train.iloc[test])
+            for fit, test in protocol_splits(protocol, train, settings.folds)
+        ]
+        tasks += [(protocol, learner, fit, rows, None) for learner in chosen for fit, rows in pairs]
     parts = [
-        _prediction_frame(task[0], task[2], values, protocol)
-        for task, values, protocol in zip(tasks, predicted, protocol_of)
+        _prediction_frame(learner, rows, values, protocol)
+        for (protocol, learner, _, rows, _), values in zip(tasks, _predicted(tasks, settings))
     ]
     return pd.concat(parts, ignore_index=True)
 
@@ -297,7 +291,8 @@ def test_set_scores(
             first = len(tasks)
             if model is None:
                 tasks += [
-                    (learner, train.iloc[fit], train.iloc[test], None) for fit, test in splits
+                    (protocol, learner, train.iloc[fit], train.iloc[test], None)
+                    for fit, test in splits
                 ]
             entries.append((protocol, learner, model, range(first, len(tasks))))
     predicted = _predicted(tasks, settings)
@@ -305,7 +300,7 @@ def test_set_scores(
     for protocol, learner, model, positions in entries:
         if model is None:
             frames = [
-                _prediction_frame(learner, tasks[i][2], predicted[i], protocol) for i in positions
+                _prediction_frame(learner, tasks[i][3], predicted[i], protocol) for i in positions
             ]
             scores = [learning.metrics_of(frame.actual, frame.predicted) for frame in frames]
         else:
